@@ -1,0 +1,120 @@
+cmake_minimum_required(VERSION 3.16)
+project(cemrl_ros CXX)
+
+# Release unless asked otherwise: the default build type is unoptimised and the
+# network and physics code is 10x slower without optimisation.
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+option(CEMRL_NATIVE "Optimise for the building machine's CPU (-march=native)" ON)
+if(CEMRL_NATIVE)
+  add_compile_options(-march=native)
+endif()
+add_compile_options(-Wall -Wextra)
+
+set(CEMRL_CATKIN_COMPONENTS
+  roscpp message_generation std_msgs sensor_msgs geometry_msgs std_srvs rosgraph_msgs
+  diagnostic_msgs diagnostic_updater tf2 tf2_ros urdf rosbag)
+find_package(catkin REQUIRED COMPONENTS ${CEMRL_CATKIN_COMPONENTS})
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+# MuJoCo's CMake config needs libqhull-dev and libgl-dev (scripts/debian_packages.txt).
+find_package(mujoco REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(urdfdom REQUIRED)
+
+file(GLOB CEMRL_MSG_FILES RELATIVE ${PROJECT_SOURCE_DIR}/msg CONFIGURE_DEPENDS msg/*.msg)
+file(GLOB CEMRL_SRV_FILES RELATIVE ${PROJECT_SOURCE_DIR}/srv CONFIGURE_DEPENDS srv/*.srv)
+add_message_files(FILES ${CEMRL_MSG_FILES})
+add_service_files(FILES ${CEMRL_SRV_FILES})
+generate_messages(DEPENDENCIES std_msgs sensor_msgs geometry_msgs)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES cemrl_core cemrl_ros
+  CATKIN_DEPENDS roscpp message_runtime std_msgs sensor_msgs geometry_msgs std_srvs
+                 rosgraph_msgs diagnostic_msgs diagnostic_updater tf2 tf2_ros urdf rosbag
+  DEPENDS EIGEN3)
+
+# ---------------------------------------------------------------- core (no ROS)
+file(GLOB_RECURSE CEMRL_CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp)
+add_library(cemrl_core ${CEMRL_CORE_SOURCES})
+target_include_directories(cemrl_core PUBLIC include)
+target_link_libraries(cemrl_core PUBLIC Eigen3::Eigen mujoco::mujoco yaml-cpp)
+# Where the tools and tests find models/ and config/ when run from the build tree.
+target_compile_definitions(cemrl_core PUBLIC
+  CEMRL_PACKAGE_DIR="${PROJECT_SOURCE_DIR}")
+
+# ---------------------------------------------------------------- ROS glue
+file(GLOB_RECURSE CEMRL_ROS_SOURCES CONFIGURE_DEPENDS src/ros/*.cpp)
+add_library(cemrl_ros ${CEMRL_ROS_SOURCES})
+target_include_directories(cemrl_ros PUBLIC include ${catkin_INCLUDE_DIRS})
+target_link_libraries(cemrl_ros PUBLIC cemrl_core ${catkin_LIBRARIES})
+add_dependencies(cemrl_ros ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
+
+# ---------------------------------------------------------------- executables
+file(GLOB CEMRL_NODE_SOURCES CONFIGURE_DEPENDS src/nodes/*_node.cpp)
+foreach(src ${CEMRL_NODE_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} cemrl_ros)
+  install(TARGETS ${name} RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+endforeach()
+
+file(GLOB CEMRL_TOOL_SOURCES CONFIGURE_DEPENDS src/tools/*.cpp)
+foreach(src ${CEMRL_TOOL_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} cemrl_core CLI11::CLI11)
+  install(TARGETS ${name} RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+endforeach()
+
+# Benchmarks: bench/*_bench.cpp are ROS-free, bench/*_bench_node.cpp use ROS.
+file(GLOB CEMRL_BENCH_SOURCES CONFIGURE_DEPENDS bench/*.cpp)
+foreach(src ${CEMRL_BENCH_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  if(name MATCHES "_node$")
+    target_link_libraries(${name} cemrl_ros)
+  else()
+    target_link_libraries(${name} cemrl_core)
+  endif()
+endforeach()
+
+install(TARGETS cemrl_core cemrl_ros
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
+install(DIRECTORY launch config models DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+# ---------------------------------------------------------------- tests
+if(CATKIN_ENABLE_TESTING)
+  # One gtest binary per test/unit/<area>/test_<thing>.cpp, linked to the core only:
+  # the unit tests must run without a ROS master.
+  file(GLOB_RECURSE CEMRL_UNIT_TESTS CONFIGURE_DEPENDS test/unit/*/test_*.cpp)
+  foreach(src ${CEMRL_UNIT_TESTS})
+    get_filename_component(name ${src} NAME_WE)
+    get_filename_component(dir ${src} DIRECTORY)
+    get_filename_component(area ${dir} NAME)
+    catkin_add_gtest(${area}_${name} ${src})
+    target_include_directories(${area}_${name} PRIVATE ${urdfdom_INCLUDE_DIRS})
+    target_link_libraries(${area}_${name} cemrl_core ${urdfdom_LIBRARIES})
+  endforeach()
+
+  # test/ros/<name>.test with a test/ros/<name>.cpp is a rostest driven by that gtest
+  # node; a .test without one (hztest and the like) runs as it is.
+  find_package(rostest REQUIRED)
+  file(GLOB CEMRL_ROS_TESTS CONFIGURE_DEPENDS test/ros/*.test)
+  foreach(launch ${CEMRL_ROS_TESTS})
+    get_filename_component(name ${launch} NAME_WE)
+    if(EXISTS ${PROJECT_SOURCE_DIR}/test/ros/${name}.cpp)
+      add_rostest_gtest(${name}_rostest ${launch} test/ros/${name}.cpp)
+      target_link_libraries(${name}_rostest cemrl_ros)
+    else()
+      add_rostest(${launch})
+    endif()
+  endforeach()
+endif()

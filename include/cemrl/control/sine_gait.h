@@ -1,0 +1,27 @@
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace cemrl {
+
+// An open-loop gait, a_i(t) = amplitude * sin(2 pi f t + phase_i): something that moves
+// the robot before any policy is trained, and a trivial responder for tests and
+// benchmarks. It knows nothing about the task.
+class SineGait {
+ public:
+  // Throws std::invalid_argument for an empty phase list, a non-positive frequency or an
+  // amplitude outside [0, 1].
+  SineGait(double frequency_hz, double amplitude, std::vector<double> phases);
+
+  int actionDim() const { return static_cast<int>(phases_.size()); }
+  void action(double time, Eigen::Ref<Eigen::VectorXd> out) const;
+
+ private:
+  double frequency_hz_;
+  double amplitude_;
+  std::vector<double> phases_;
+};
+
+}  // namespace cemrl

@@ -1,0 +1,58 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include <yaml-cpp/yaml.h>
+
+#include "cemrl/env/task.h"
+
+namespace cemrl {
+
+// How the training and test task sets are drawn (cemrl.md section 6).
+struct TaskSetConfig {
+  TaskFamily family = TaskFamily::GoalVelocity;
+  double low = 0.5;   // goal velocity range, m/s (unused for directions)
+  double high = 3.0;
+  int num_train = 100;
+  int num_test = 30;
+  uint64_t seed = 1;  // task sets are a function of this seed alone
+};
+
+enum class TriggerMode { None, Time, Location, Command };
+std::string toString(TriggerMode mode);
+TriggerMode triggerModeFromString(const std::string& name);
+
+// When the task changes inside an episode. Randomised per episode from the episode seed.
+struct TriggerConfig {
+  TriggerMode mode = TriggerMode::Location;
+  int min_interval_steps = 100;  // time trigger: steps between changes, uniform
+  int max_interval_steps = 300;
+  double landmark_spacing = 10.0;  // location trigger: m between landmarks
+  double landmark_jitter = 5.0;    // m, U[0, jitter] added to each spacing
+};
+
+struct EnvConfig {
+  std::string robot = "half_cheetah";
+  // MJCF path, relative ones against the package root; empty: models/<robot>.xml.
+  std::string model_file;
+  int episode_length = 800;  // steps, then the episode is truncated
+  int frame_skip = 5;        // physics steps per env step
+  double ctrl_cost_weight = 0.05;
+  double reset_noise_qpos = 0.1;  // qpos += U(-c, c)
+  double reset_noise_qvel = 0.1;  // qvel += c * N(0, 1)
+  TaskSetConfig tasks;
+  TriggerConfig trigger;
+
+  // Reads the `env` mapping of a config file. Unknown keys and bad values throw
+  // std::invalid_argument naming the key; missing keys keep the defaults above.
+  static EnvConfig fromYaml(const YAML::Node& env);
+  // Throws std::invalid_argument on inconsistent values.
+  void validate() const;
+  std::string resolvedModelFile() const;
+};
+
+// Package root (models/, config/): $CEMRL_PACKAGE_DIR if set, else the build's source dir.
+std::string packageDir();
+
+}  // namespace cemrl

@@ -1,0 +1,82 @@
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <random>
+
+#include "cemrl/env/env_config.h"
+#include "cemrl/env/mujoco_sim.h"
+#include "cemrl/env/robot.h"
+#include "cemrl/env/task_set.h"
+#include "cemrl/env/task_trigger.h"
+#include "cemrl/env/transition.h"
+
+namespace cemrl {
+
+// A non-stationary MuJoCo task environment: the robot, the task sets, the trigger that
+// changes the task inside an episode, and the reward of cemrl.md section 6.
+class Environment {
+ public:
+  explicit Environment(const EnvConfig& config);
+
+  const EnvConfig& config() const { return config_; }
+  int observationDim() const { return robot_->observationDim(); }
+  int actionDim() const { return sim_.model()->nu; }
+  double dt() const { return dt_; }
+  const TaskSet& taskSet() const { return task_set_; }
+  const Robot& robot() const { return *robot_; }
+
+  // Tasks for resets and trigger re-draws come from this split (default Train).
+  void setTaskSplit(TaskSplit split) { split_ = split; }
+
+  // Starts an episode. Reset noise, trigger landmarks/intervals and task re-draws of the
+  // episode all come from `seed`. Without a task one is drawn from the current split.
+  // Returns the reset-marker transition (initial state in next_state).
+  const Transition& reset(uint64_t seed, const std::optional<Task>& task = std::nullopt);
+
+  // One control step. The action must have actionDim() finite entries (else
+  // std::invalid_argument); entries outside [-1, 1] are clipped (counted in
+  // lastClippedCount()). Throws std::logic_error after the episode ended.
+  const Transition& step(const Eigen::Ref<const Eigen::VectorXd>& action);
+
+  // A task given by command: it applies from the next step on. Throws
+  // std::invalid_argument for a task that does not fit this environment.
+  void setTask(const Task& task);
+
+  const Task& currentTask() const { return task_; }
+  bool episodeOver() const { return episode_over_; }
+  int lastClippedCount() const { return clipped_; }
+  const TaskTrigger& trigger() const { return trigger_; }
+  const Transition& lastTransition() const { return transition_; }
+  // Simulated time of the last transition; never goes backwards, resets included.
+  double time() const { return clock_; }
+
+  // Direct access for publishing joint states and for tests that inject faults.
+  MujocoSim& sim() { return sim_; }
+  const MujocoSim& sim() const { return sim_; }
+
+ private:
+  double taskReward(double velocity, double ctrl_cost) const;
+  void checkTaskFits(const Task& task) const;
+
+  EnvConfig config_;
+  MujocoSim sim_;
+  std::unique_ptr<Robot> robot_;
+  TaskSet task_set_;
+  TaskTrigger trigger_;
+  TaskSplit split_ = TaskSplit::Train;
+  std::mt19937_64 rng_;
+  double dt_ = 0.0;
+  double clock_ = 0.0;
+  uint64_t episodes_started_ = 0;
+  bool episode_over_ = true;
+  int clipped_ = 0;
+  Task task_;
+  std::optional<Task> pending_task_;
+  Eigen::VectorXd observation_;
+  Eigen::VectorXd ctrl_low_, ctrl_high_;
+  Transition transition_;
+};
+
+}  // namespace cemrl

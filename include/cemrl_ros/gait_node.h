@@ -1,0 +1,27 @@
+#pragma once
+
+#include <memory>
+
+#include <ros/ros.h>
+
+#include "cemrl/control/sine_gait.h"
+#include "cemrl_ros/Transition.h"
+
+namespace cemrl_ros {
+
+// Answers every Transition with the open-loop SineGait's Action (same stamp, episode
+// and step): the controller of the demo until a trained policy exists.
+class GaitNode {
+ public:
+  GaitNode(ros::NodeHandle nh, ros::NodeHandle pnh);
+
+ private:
+  void onTransition(const Transition::ConstPtr& msg);
+
+  std::unique_ptr<cemrl::SineGait> gait_;
+  ros::Publisher action_pub_;
+  ros::Subscriber transition_sub_;
+  Eigen::VectorXd action_;
+};
+
+}  // namespace cemrl_ros

@@ -1,0 +1,91 @@
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <ros/callback_queue.h>
+#include <ros/ros.h>
+#include <std_srvs/SetBool.h>
+#include <tf2_ros/transform_broadcaster.h>
+
+#include "cemrl/env/environment.h"
+#include "cemrl_ros/Action.h"
+#include "cemrl_ros/ResetEpisode.h"
+#include "cemrl_ros/SetTask.h"
+#include "cemrl_ros/Transition.h"
+
+namespace cemrl_ros {
+
+// Runs one cemrl::Environment under ROS: publishes a Transition per control step plus
+// joint states, tf and /clock, and applies the Actions that answer them, either in
+// lockstep (wait for the answer to each transition) or in real time (fixed rate,
+// latest valid action).
+class SimNode {
+ public:
+  SimNode(ros::NodeHandle nh, ros::NodeHandle pnh);
+  // Steps until ROS shuts down.
+  void run();
+
+ private:
+  enum class Mode { Lockstep, RealTime };
+
+  void startEpisode(const std::optional<cemrl::Task>& task);
+  void stepOnce(const Eigen::VectorXd& action);
+  void publish(const cemrl::Transition& t);
+  void runLockstep();
+  void runRealTime();
+  // Applies a reset requested by service, if any. True when one was applied.
+  bool applyPendingReset();
+  void logStatus(const cemrl::Transition& t);
+
+  void onAction(const Action::ConstPtr& msg);
+  bool onReset(ResetEpisode::Request& req, ResetEpisode::Response& res);
+  bool onSetTask(SetTask::Request& req, SetTask::Response& res);
+  bool onPause(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res);
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
+
+  ros::NodeHandle nh_, pnh_;
+  ros::CallbackQueue queue_;  // actions and services, served inside the stepping loop
+  std::unique_ptr<cemrl::Environment> env_;
+
+  Mode mode_ = Mode::RealTime;
+  double rate_ = 20.0;
+  double action_timeout_ = 0.5;
+  double action_hold_ = 0.5;
+  uint64_t seed_ = 0;
+  bool publish_clock_ = false;
+  double status_period_ = 1.0;
+  std::string world_frame_, base_frame_;
+  ros::Time time_origin_;
+
+  ros::Publisher transition_pub_, joint_state_pub_, clock_pub_;
+  ros::Subscriber action_sub_;
+  ros::ServiceServer reset_srv_, set_task_srv_, pause_srv_;
+  tf2_ros::TransformBroadcaster tf_broadcaster_;
+  diagnostic_updater::Updater diagnostics_;
+
+  // The last published transition, which the next action must answer.
+  ros::Time awaited_stamp_;
+  bool awaited_answered_ = false;
+  ros::Time final_stamp_;  // last transition of the previous episode
+  Eigen::VectorXd action_;        // the action to apply next
+  ros::WallTime action_received_;  // real-time mode: when action_ arrived
+  bool have_action_ = false;
+  Transition msg_;
+
+  std::optional<std::optional<cemrl::Task>> pending_reset_;
+  bool paused_ = false;
+  double episode_return_ = 0.0;
+  ros::WallTime last_status_;
+
+  // Counters for diagnostics (since start).
+  uint64_t steps_ = 0, episodes_ = 0, diverged_ = 0;
+  uint64_t timeouts_ = 0, late_ = 0, invalid_ = 0, clipped_ = 0;
+  uint64_t diag_steps_ = 0;
+  double diag_sim_time_ = 0.0;
+  ros::WallTime diag_wall_;
+};
+
+}  // namespace cemrl_ros

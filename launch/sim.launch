@@ -1,0 +1,33 @@
+<launch>
+  <!-- One simulated robot: sim_node + robot_state_publisher, everything under `ns`. -->
+  <arg name="ns" default="" doc="namespace of this robot (several can run side by side)"/>
+  <arg name="robot" default="half_cheetah" doc="robot model: models/ROBOT.xml and models/ROBOT.urdf"/>
+  <arg name="config" default="$(find cemrl_ros)/config/cheetah_non_stationary_vel.yaml"
+       doc="YAML config file (its env section sets robot, tasks, trigger, episode length)"/>
+  <arg name="mode" default="realtime" doc="realtime (fixed rate, latest action) or lockstep (wait for the answer to each transition)"/>
+  <arg name="rate" default="20.0" doc="control rate in Hz for realtime mode (20 Hz = simulated time runs at wall-clock speed)"/>
+  <arg name="action_timeout" default="0.5" doc="lockstep: seconds to wait for an action before applying zeros"/>
+  <arg name="use_sim_time" default="false" doc="publish /clock and stamp with simulated time"/>
+  <arg name="seed" default="0" doc="seed of episode k is seed + k (reset noise, triggers, task draws)"/>
+  <arg name="task_split" default="test" doc="draw tasks from the train or test task set"/>
+  <arg name="trigger" default="" doc="override the config's trigger mode: none, time, location, command (empty: keep)"/>
+  <arg name="status_period" default="1.0" doc="seconds between status lines in the log (0: none)"/>
+  <arg name="output" default="screen" doc="where the nodes log: screen or log"/>
+
+  <param name="/use_sim_time" value="$(arg use_sim_time)"/>
+  <group ns="$(arg ns)">
+    <param name="robot_description" textfile="$(find cemrl_ros)/models/$(arg robot).urdf"/>
+    <node pkg="cemrl_ros" type="sim_node" name="sim" output="$(arg output)" required="true">
+      <rosparam command="load" file="$(arg config)"/>
+      <param name="env/robot" value="$(arg robot)"/>
+      <param if="$(eval trigger != '')" name="env/trigger/mode" value="$(arg trigger)"/>
+      <param name="mode" value="$(arg mode)"/>
+      <param name="rate" value="$(arg rate)"/>
+      <param name="action_timeout" value="$(arg action_timeout)"/>
+      <param name="seed" value="$(arg seed)"/>
+      <param name="task_split" value="$(arg task_split)"/>
+      <param name="status_period" value="$(arg status_period)"/>
+    </node>
+    <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"/>
+  </group>
+</launch>

@@ -1,0 +1,103 @@
+#!/usr/bin/env bash
+# One entry point for users and CI. On a fresh Debian 12 machine, as root:
+#   scripts/cemrl.sh demo   install packages, build, run the non-stationary cheetah
+#   scripts/cemrl.sh test   install packages, build, run every test (non-zero on failure)
+#   scripts/cemrl.sh build  install packages and build only
+#   scripts/cemrl.sh bench  build, then run the benchmarks in bench/
+# The catkin workspace lives in $CEMRL_WS (default: .ws/ in the clone, ignored by git),
+# with src/cemrl_ros linked to this repository.
+set -euo pipefail
+
+# Debian's python3 must win over any pyenv/venv one: catkin and every ROS python tool
+# need the ROS modules that only Debian's interpreter has.
+export PATH=/usr/bin:/bin:/usr/sbin:/sbin:${PATH}
+# roslaunch/rostest must reach their own XML-RPC server even where the hostname does
+# not resolve.
+export ROS_HOSTNAME=${ROS_HOSTNAME:-localhost}
+unset ROS_IP
+
+repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+ws=${CEMRL_WS:-$repo/.ws}
+jobs=${CEMRL_JOBS:-$(nproc)}
+
+log() { printf '[cemrl] %s\n' "$*" >&2; }
+
+install_packages() {
+  local wanted missing=()
+  wanted=$(grep -v '^\s*#' "$repo/scripts/debian_packages.txt" | tr -s ' \n' ' ')
+  for pkg in $wanted; do
+    dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q 'install ok installed' ||
+      missing+=("$pkg")
+  done
+  if [ ${#missing[@]} -eq 0 ]; then
+    log "all $(wc -w <<<"$wanted") Debian packages present"
+    return
+  fi
+  if [ "$(id -u)" -ne 0 ]; then
+    log "missing packages: ${missing[*]}; run as root (or install them) first"
+    exit 1
+  fi
+  log "installing ${#missing[@]} Debian packages: ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq "${missing[@]}"
+}
+
+build() {
+  mkdir -p "$ws/src"
+  ln -sfn "$repo" "$ws/src/cemrl_ros"
+  log "building in $ws (Release, $jobs jobs)"
+  (cd "$ws" && catkin_make -DCMAKE_BUILD_TYPE=Release -j"$jobs" "$@" >"$ws/build.log" 2>&1) || {
+    tail -n 60 "$ws/build.log"
+    log "build failed; full log: $ws/build.log"
+    exit 1
+  }
+}
+
+ros_env() {
+  set +u
+  # shellcheck disable=SC1091
+  source "$ws/devel/setup.bash"
+  set -u
+}
+
+run_tests() {
+  rm -rf "$ws/build/test_results"
+  log "building and running the tests (gtest unit tests and rostests)"
+  local rc=0
+  (cd "$ws" && catkin_make run_tests -j"$jobs" >"$ws/test.log" 2>&1) || rc=$?
+  # catkin_make run_tests exits 0 even when tests fail: the verdict is
+  # catkin_test_results' (non-zero on any failure or missing result).
+  grep -E '^\[ *(RUN|OK|FAILED|PASSED) *\]|^\[ROSTEST\]|^\[ROSUNIT\]|FAILURE|Error' "$ws/test.log" | tail -n 400 || true
+  local summary
+  summary=$(catkin_test_results --verbose "$ws/build/test_results" 2>&1) || rc=1
+  printf '%s\n' "$summary" | tail -n 80
+  local line tests errors failures
+  line=$(grep -E '^Summary:' <<<"$summary" || true)
+  tests=$(sed -E 's/.* ([0-9]+) tests.*/\1/' <<<"$line")
+  errors=$(sed -E 's/.* ([0-9]+) errors.*/\1/' <<<"$line")
+  failures=$(sed -E 's/.* ([0-9]+) failures.*/\1/' <<<"$line")
+  if [ -z "$line" ] || [ "${tests:-0}" -eq 0 ]; then
+    log "no test results found"; tail -n 80 "$ws/test.log"; exit 1
+  fi
+  echo "tests: $((tests - errors - failures)) passed, $((errors + failures)) failed"
+  if [ "$rc" -ne 0 ]; then
+    log "tests failed; full log: $ws/test.log"
+    exit 1
+  fi
+}
+
+cmd=${1:-help}
+case "$cmd" in
+  build) install_packages; build ;;
+  test) install_packages; build; ros_env; run_tests ;;
+  demo)
+    install_packages; build; ros_env; shift
+    log "roslaunch cemrl_ros cheetah_nonstationary.launch $* (Ctrl-C stops)"
+    exec roslaunch cemrl_ros cheetah_nonstationary.launch "$@" ;;
+  bench)
+    install_packages; build; ros_env
+    "$ws/devel/lib/cemrl_ros/env_step_bench"
+    rostest cemrl_ros lockstep_bench.launch ;;
+  *) sed -n '2,9p' "$0"; [ "$cmd" = help ] || exit 2 ;;
+esac

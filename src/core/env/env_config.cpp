@@ -1,0 +1,96 @@
+#include "cemrl/env/env_config.h"
+
+#include <cstdlib>
+#include <stdexcept>
+
+#include "cemrl/io/config_reader.h"
+
+namespace cemrl {
+
+std::string toString(TriggerMode mode) {
+  switch (mode) {
+    case TriggerMode::None: return "none";
+    case TriggerMode::Time: return "time";
+    case TriggerMode::Location: return "location";
+    case TriggerMode::Command: return "command";
+  }
+  throw std::logic_error("unhandled TriggerMode");
+}
+
+TriggerMode triggerModeFromString(const std::string& name) {
+  if (name == "none") return TriggerMode::None;
+  if (name == "time") return TriggerMode::Time;
+  if (name == "location") return TriggerMode::Location;
+  if (name == "command") return TriggerMode::Command;
+  throw std::invalid_argument("unknown trigger mode '" + name +
+                              "' (known: none, time, location, command)");
+}
+
+EnvConfig EnvConfig::fromYaml(const YAML::Node& env) {
+  EnvConfig c;
+  ConfigReader r(env, "env");
+  c.robot = r.get("robot", c.robot);
+  c.model_file = r.get("model_file", c.model_file);
+  c.episode_length = r.get("episode_length", c.episode_length);
+  c.frame_skip = r.get("frame_skip", c.frame_skip);
+  c.ctrl_cost_weight = r.get("ctrl_cost_weight", c.ctrl_cost_weight);
+
+  ConfigReader noise(r.child("reset_noise"), "env.reset_noise");
+  c.reset_noise_qpos = noise.get("qpos", c.reset_noise_qpos);
+  c.reset_noise_qvel = noise.get("qvel", c.reset_noise_qvel);
+  noise.finish();
+
+  ConfigReader tasks(r.child("tasks"), "env.tasks");
+  c.tasks.family = taskFamilyFromString(tasks.get("family", toString(c.tasks.family)));
+  c.tasks.low = tasks.get("low", c.tasks.low);
+  c.tasks.high = tasks.get("high", c.tasks.high);
+  c.tasks.num_train = tasks.get("num_train", c.tasks.num_train);
+  c.tasks.num_test = tasks.get("num_test", c.tasks.num_test);
+  c.tasks.seed = tasks.get("seed", c.tasks.seed);
+  tasks.finish();
+
+  ConfigReader trig(r.child("trigger"), "env.trigger");
+  c.trigger.mode = triggerModeFromString(trig.get("mode", toString(c.trigger.mode)));
+  c.trigger.min_interval_steps = trig.get("min_interval_steps", c.trigger.min_interval_steps);
+  c.trigger.max_interval_steps = trig.get("max_interval_steps", c.trigger.max_interval_steps);
+  c.trigger.landmark_spacing = trig.get("landmark_spacing", c.trigger.landmark_spacing);
+  c.trigger.landmark_jitter = trig.get("landmark_jitter", c.trigger.landmark_jitter);
+  trig.finish();
+
+  r.finish();
+  c.validate();
+  return c;
+}
+
+void EnvConfig::validate() const {
+  auto fail = [](const std::string& what) {
+    throw std::invalid_argument("config env: " + what);
+  };
+  if (episode_length < 1) fail("episode_length must be >= 1");
+  if (frame_skip < 1) fail("frame_skip must be >= 1");
+  if (!(ctrl_cost_weight >= 0)) fail("ctrl_cost_weight must be >= 0");
+  if (!(reset_noise_qpos >= 0) || !(reset_noise_qvel >= 0)) fail("reset_noise must be >= 0");
+  if (tasks.family == TaskFamily::GoalVelocity && !(tasks.low <= tasks.high)) {
+    fail("tasks.low must be <= tasks.high");
+  }
+  if (tasks.num_train < 1 || tasks.num_test < 1) fail("tasks.num_train/num_test must be >= 1");
+  if (trigger.min_interval_steps < 1 || trigger.max_interval_steps < trigger.min_interval_steps) {
+    fail("trigger needs 1 <= min_interval_steps <= max_interval_steps");
+  }
+  if (!(trigger.landmark_spacing > 0) || !(trigger.landmark_jitter >= 0)) {
+    fail("trigger needs landmark_spacing > 0 and landmark_jitter >= 0");
+  }
+}
+
+std::string EnvConfig::resolvedModelFile() const {
+  if (!model_file.empty() && model_file.front() == '/') return model_file;
+  if (!model_file.empty()) return packageDir() + "/" + model_file;
+  return packageDir() + "/models/" + robot + ".xml";
+}
+
+std::string packageDir() {
+  if (const char* dir = std::getenv("CEMRL_PACKAGE_DIR")) return dir;
+  return CEMRL_PACKAGE_DIR;
+}
+
+}  // namespace cemrl

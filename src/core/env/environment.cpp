@@ -1,0 +1,166 @@
+#include "cemrl/env/environment.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace cemrl {
+
+Environment::Environment(const EnvConfig& config)
+    : config_((config.validate(), config)),
+      sim_(config.resolvedModelFile()),
+      robot_(makeRobot(config.robot, sim_)),
+      task_set_(config.tasks),
+      trigger_(config.trigger),
+      dt_(config.frame_skip * sim_.timestep()) {
+  const mjModel* m = sim_.model();
+  observation_.resize(robot_->observationDim());
+  ctrl_low_.resize(m->nu);
+  ctrl_high_.resize(m->nu);
+  for (int i = 0; i < m->nu; ++i) {
+    const bool limited = m->actuator_ctrllimited[i];
+    ctrl_low_[i] = limited ? m->actuator_ctrlrange[2 * i] : -1.0;
+    ctrl_high_[i] = limited ? m->actuator_ctrlrange[2 * i + 1] : 1.0;
+  }
+  transition_.state = Eigen::VectorXd::Zero(observationDim());
+  transition_.next_state = Eigen::VectorXd::Zero(observationDim());
+  transition_.action = Eigen::VectorXd::Zero(actionDim());
+  task_ = task_set_.tasks(TaskSplit::Train).front();
+}
+
+void Environment::checkTaskFits(const Task& task) const {
+  validateTask(task);
+  if (task.family != config_.tasks.family) {
+    throw std::invalid_argument("task " + task.describe() + " does not fit this environment (" +
+                                toString(config_.tasks.family) + ")");
+  }
+}
+
+namespace {
+// A commanded direction takes the index of its task-set twin, so that the location
+// trigger flips it like any other direction task.
+Task withCanonicalIndex(Task task) {
+  if (task.family == TaskFamily::GoalDirection) task.index = task.params[0] > 0 ? 0 : 1;
+  return task;
+}
+}  // namespace
+
+const Transition& Environment::reset(uint64_t seed, const std::optional<Task>& task) {
+  if (task) checkTaskFits(*task);
+  rng_.seed(seed);
+  task_ = task ? withCanonicalIndex(*task) : task_set_.draw(split_, rng_);
+  pending_task_.reset();
+  trigger_.reset(rng_);
+
+  const mjModel* m = sim_.model();
+  mjData* d = sim_.data();
+  sim_.resetData();
+  std::uniform_real_distribution<double> pos_noise(-config_.reset_noise_qpos,
+                                                   config_.reset_noise_qpos);
+  std::normal_distribution<double> vel_noise(0.0, 1.0);
+  for (int i = 0; i < m->nq; ++i) d->qpos[i] = m->qpos0[i] + pos_noise(rng_);
+  for (int i = 0; i < m->nv; ++i) d->qvel[i] = config_.reset_noise_qvel * vel_noise(rng_);
+  sim_.forward();
+  robot_->observe(sim_, observation_);
+
+  // One tick of sim time for the reset itself keeps every stamp unique and increasing.
+  clock_ += dt_;
+  ++episodes_started_;
+  episode_over_ = false;
+  clipped_ = 0;
+
+  Transition& t = transition_;
+  t.episode = episodes_started_;
+  t.step = 0;
+  t.time = clock_;
+  t.reset = true;
+  t.state = observation_;
+  t.action.setZero();
+  t.reward = 0.0;
+  t.next_state = observation_;
+  t.done = t.truncated = t.diverged = false;
+  t.task = task_;
+  t.forward_velocity = 0.0;
+  t.forward_position = robot_->forwardPosition(sim_);
+  return t;
+}
+
+const Transition& Environment::step(const Eigen::Ref<const Eigen::VectorXd>& action) {
+  if (episode_over_) throw std::logic_error("episode is over: call reset() first");
+  if (action.size() != actionDim()) {
+    throw std::invalid_argument("action has " + std::to_string(action.size()) +
+                                " entries, expected " + std::to_string(actionDim()));
+  }
+  if (!action.allFinite()) throw std::invalid_argument("action has NaN or inf entries");
+
+  if (pending_task_) {
+    task_ = *pending_task_;
+    pending_task_.reset();
+  }
+
+  Transition& t = transition_;
+  t.reset = false;
+  t.state = observation_;
+  clipped_ = 0;
+  mjData* d = sim_.data();
+  for (int i = 0; i < actionDim(); ++i) {
+    const double a = std::clamp(action[i], -1.0, 1.0);
+    if (a != action[i]) ++clipped_;
+    t.action[i] = a;
+    // [-1, 1] onto the actuator's control range.
+    d->ctrl[i] = ctrl_low_[i] + 0.5 * (a + 1.0) * (ctrl_high_[i] - ctrl_low_[i]);
+  }
+
+  const double x_before = robot_->forwardPosition(sim_);
+  const bool ok = sim_.step(config_.frame_skip);
+  clock_ += dt_;
+  t.time = clock_;
+  t.step += 1;
+  t.task = task_;
+
+  if (!ok) {
+    // MuJoCo has already reset its state or it holds NaN: end the episode, flagged,
+    // and hand on the last finite state instead of garbage.
+    t.next_state = observation_;
+    t.reward = 0.0;
+    t.done = false;
+    t.truncated = true;
+    t.diverged = true;
+    t.forward_velocity = 0.0;
+    episode_over_ = true;
+    return t;
+  }
+
+  robot_->observe(sim_, observation_);
+  const double x_after = robot_->forwardPosition(sim_);
+  t.next_state = observation_;
+  t.forward_position = x_after;
+  t.forward_velocity = (x_after - x_before) / dt_;
+  t.reward = taskReward(t.forward_velocity, t.action.squaredNorm());
+  t.done = false;
+  t.diverged = false;
+  t.truncated = t.step >= config_.episode_length;
+  episode_over_ = t.truncated;
+
+  if (!episode_over_ && trigger_.update(x_after, rng_)) {
+    task_ = task_set_.draw(split_, rng_, task_.index);
+  }
+  return t;
+}
+
+void Environment::setTask(const Task& task) {
+  checkTaskFits(task);
+  pending_task_ = withCanonicalIndex(task);
+}
+
+double Environment::taskReward(double velocity, double sum_sq_action) const {
+  const double ctrl_cost = config_.ctrl_cost_weight * sum_sq_action;
+  const double param = task_.params[0];
+  switch (task_.family) {
+    case TaskFamily::GoalVelocity: return -std::abs(velocity - param) - ctrl_cost;
+    case TaskFamily::GoalDirection: return param * velocity - ctrl_cost;
+  }
+  throw std::logic_error("unhandled TaskFamily");
+}
+
+}  // namespace cemrl

@@ -1,0 +1,48 @@
+#include "cemrl/env/task_trigger.h"
+
+namespace cemrl {
+
+void TaskTrigger::reset(std::mt19937_64& rng) {
+  steps_since_change_ = 0;
+  interval_ = drawInterval(rng);
+  positive_landmark_ = landmarkStep(rng);
+  negative_landmark_ = -landmarkStep(rng);
+}
+
+bool TaskTrigger::update(double x, std::mt19937_64& rng) {
+  ++steps_since_change_;
+  switch (config_.mode) {
+    case TriggerMode::None:
+    case TriggerMode::Command:
+      return false;
+    case TriggerMode::Time:
+      if (steps_since_change_ < interval_) return false;
+      steps_since_change_ = 0;
+      interval_ = drawInterval(rng);
+      return true;
+    case TriggerMode::Location:
+      // Landmarks march outward on both sides: passing one moves it further out.
+      if (x > positive_landmark_) {
+        positive_landmark_ += landmarkStep(rng);
+        return true;
+      }
+      if (x < negative_landmark_) {
+        negative_landmark_ -= landmarkStep(rng);
+        return true;
+      }
+      return false;
+  }
+  return false;
+}
+
+double TaskTrigger::landmarkStep(std::mt19937_64& rng) const {
+  return config_.landmark_spacing +
+         std::uniform_real_distribution<double>(0.0, config_.landmark_jitter)(rng);
+}
+
+int TaskTrigger::drawInterval(std::mt19937_64& rng) const {
+  return std::uniform_int_distribution<int>(config_.min_interval_steps,
+                                            config_.max_interval_steps)(rng);
+}
+
+}  // namespace cemrl

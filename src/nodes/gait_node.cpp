@@ -1,0 +1,15 @@
+#include <ros/ros.h>
+
+#include "cemrl_ros/gait_node.h"
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "gait");
+  try {
+    cemrl_ros::GaitNode node(ros::NodeHandle(), ros::NodeHandle("~"));
+    ros::spin();
+  } catch (const std::exception& e) {
+    ROS_FATAL("gait: %s", e.what());
+    return 1;
+  }
+  return 0;
+}

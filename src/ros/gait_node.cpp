@@ -1,0 +1,31 @@
+#include "cemrl_ros/gait_node.h"
+
+#include "cemrl_ros/Action.h"
+
+namespace cemrl_ros {
+
+GaitNode::GaitNode(ros::NodeHandle nh, ros::NodeHandle pnh) {
+  // Default phases: a bounding gait, back and front legs half a cycle apart.
+  const std::vector<double> default_phases = {0.0, 0.7, 1.4, M_PI, M_PI + 0.7, M_PI + 1.4};
+  gait_ = std::make_unique<cemrl::SineGait>(pnh.param("frequency", 2.0),
+                                            pnh.param("amplitude", 0.8),
+                                            pnh.param("phases", default_phases));
+  action_ = Eigen::VectorXd::Zero(gait_->actionDim());
+  action_pub_ = nh.advertise<Action>("action", 10);
+  transition_sub_ = nh.subscribe("transition", 10, &GaitNode::onTransition, this,
+                                 ros::TransportHints().tcpNoDelay());
+}
+
+void GaitNode::onTransition(const Transition::ConstPtr& msg) {
+  if (msg->done || msg->truncated) return;  // nothing follows an episode's last step
+  gait_->action(msg->header.stamp.toSec(), action_);
+  Action out;
+  out.header = msg->header;
+  out.episode = msg->episode;
+  out.step = msg->step;
+  out.action.assign(action_.data(), action_.data() + action_.size());
+  out.model_version = 0;
+  action_pub_.publish(out);
+}
+
+}  // namespace cemrl_ros

@@ -1,0 +1,315 @@
+#include "cemrl_ros/sim_node.h"
+
+#include <cmath>
+
+#include <geometry_msgs/TransformStamped.h>
+#include <rosgraph_msgs/Clock.h>
+#include <sensor_msgs/JointState.h>
+
+#include "cemrl_ros/msg_conversions.h"
+#include "cemrl_ros/yaml_params.h"
+
+namespace cemrl_ros {
+
+SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
+  env_ = std::make_unique<cemrl::Environment>(
+      cemrl::EnvConfig::fromYaml(configSection(pnh_, "env")));
+
+  const std::string mode = pnh_.param<std::string>("mode", "realtime");
+  if (mode == "lockstep") {
+    mode_ = Mode::Lockstep;
+  } else if (mode == "realtime") {
+    mode_ = Mode::RealTime;
+  } else {
+    throw std::invalid_argument("~mode must be 'lockstep' or 'realtime', got '" + mode + "'");
+  }
+  rate_ = pnh_.param("rate", 1.0 / env_->dt());
+  action_timeout_ = pnh_.param("action_timeout", 0.5);
+  action_hold_ = pnh_.param("action_hold", 0.5);
+  seed_ = static_cast<uint64_t>(pnh_.param("seed", 0));
+  const std::string split = pnh_.param<std::string>("task_split", "train");
+  if (split != "train" && split != "test") {
+    throw std::invalid_argument("~task_split must be 'train' or 'test', got '" + split + "'");
+  }
+  env_->setTaskSplit(split == "test" ? cemrl::TaskSplit::Test : cemrl::TaskSplit::Train);
+  publish_clock_ = pnh_.param("publish_clock", nh_.param("/use_sim_time", false));
+  status_period_ = pnh_.param("status_period", 1.0);
+  world_frame_ = pnh_.param<std::string>("world_frame", "world");
+  base_frame_ = pnh_.param<std::string>("base_frame", "base_link");
+  if (!(rate_ > 0) || !(action_timeout_ > 0) || !(action_hold_ > 0)) {
+    throw std::invalid_argument("~rate, ~action_timeout and ~action_hold must be > 0");
+  }
+  // With /use_sim_time the stamps are the simulated time itself; otherwise simulated
+  // time is laid onto the wall clock from the node's start, so tf and rosbag see
+  // plausible, still monotonic stamps.
+  time_origin_ = publish_clock_ ? ros::Time(0) : ros::Time(ros::WallTime::now().toSec());
+
+  ros::NodeHandle qnh(nh_), qpnh(pnh_);
+  qnh.setCallbackQueue(&queue_);
+  qpnh.setCallbackQueue(&queue_);
+  transition_pub_ = nh_.advertise<Transition>("transition", 100);
+  joint_state_pub_ = nh_.advertise<sensor_msgs::JointState>("joint_states", 10);
+  if (publish_clock_) clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
+  action_sub_ = qnh.subscribe("action", 10, &SimNode::onAction, this,
+                              ros::TransportHints().tcpNoDelay());
+  reset_srv_ = qpnh.advertiseService("reset_episode", &SimNode::onReset, this);
+  set_task_srv_ = qpnh.advertiseService("set_task", &SimNode::onSetTask, this);
+  pause_srv_ = qpnh.advertiseService("pause", &SimNode::onPause, this);
+
+  diagnostics_.setHardwareID("cemrl_sim/" + env_->config().robot);
+  diagnostics_.add("simulation", this, &SimNode::diagnose);
+  action_ = Eigen::VectorXd::Zero(env_->actionDim());
+
+  ROS_INFO("sim: %s, %s mode, task %s, trigger %s, %d steps/episode, dt %.3f s",
+           env_->config().robot.c_str(), mode.c_str(),
+           cemrl::toString(env_->config().tasks.family).c_str(),
+           cemrl::toString(env_->config().trigger.mode).c_str(),
+           env_->config().episode_length, env_->dt());
+}
+
+void SimNode::run() {
+  // The global queue carries /clock for ros::Time and the diagnostics; ours is served
+  // by the stepping loop itself.
+  ros::AsyncSpinner spinner(1);
+  spinner.start();
+  diag_wall_ = last_status_ = ros::WallTime::now();
+  startEpisode(std::nullopt);
+  if (mode_ == Mode::Lockstep) {
+    runLockstep();
+  } else {
+    runRealTime();
+  }
+}
+
+void SimNode::startEpisode(const std::optional<cemrl::Task>& task) {
+  const cemrl::Transition& t = env_->reset(seed_ + episodes_, task);
+  ++episodes_;
+  episode_return_ = 0.0;
+  publish(t);
+}
+
+void SimNode::stepOnce(const Eigen::VectorXd& action) {
+  const cemrl::Transition& t = env_->step(action);
+  ++steps_;
+  clipped_ += env_->lastClippedCount();
+  episode_return_ += t.reward;
+  publish(t);
+  logStatus(t);
+  if (t.diverged) {
+    ++diverged_;
+    ROS_WARN("sim: physics diverged in episode %lu at step %d; starting a new episode",
+             static_cast<unsigned long>(t.episode), t.step);
+  }
+  if (env_->episodeOver()) {
+    final_stamp_ = awaited_stamp_;
+    ROS_INFO("sim: episode %lu ended after %d steps, return %.1f",
+             static_cast<unsigned long>(t.episode), t.step, episode_return_);
+    startEpisode(std::nullopt);
+  }
+}
+
+void SimNode::publish(const cemrl::Transition& t) {
+  const ros::Time stamp = time_origin_ + ros::Duration(t.time);
+  if (publish_clock_) {
+    rosgraph_msgs::Clock clock;
+    clock.clock = stamp;
+    clock_pub_.publish(clock);
+  }
+  toMsg(t, msg_);
+  msg_.header.stamp = stamp;
+  msg_.header.frame_id = world_frame_;
+  transition_pub_.publish(msg_);
+  awaited_stamp_ = stamp;
+  awaited_answered_ = false;
+
+  const mjModel* m = env_->sim().model();
+  const mjData* d = env_->sim().data();
+  sensor_msgs::JointState js;
+  js.header.stamp = stamp;
+  const auto& joints = env_->robot().actuatedJoints();
+  for (int i = 0; i < static_cast<int>(joints.size()); ++i) {
+    const int id = env_->sim().jointId(joints[i]);
+    js.name.push_back(joints[i]);
+    js.position.push_back(d->qpos[m->jnt_qposadr[id]]);
+    js.velocity.push_back(d->qvel[m->jnt_dofadr[id]]);
+    // Motor torque: normalised control times gear (N m).
+    js.effort.push_back(d->ctrl[i] * m->actuator_gear[6 * i]);
+  }
+  joint_state_pub_.publish(js);
+
+  const int body = env_->sim().bodyId(env_->robot().baseBody());
+  geometry_msgs::TransformStamped tf;
+  tf.header.stamp = stamp;
+  tf.header.frame_id = world_frame_;
+  tf.child_frame_id = base_frame_;
+  tf.transform.translation.x = d->xpos[3 * body];
+  tf.transform.translation.y = d->xpos[3 * body + 1];
+  tf.transform.translation.z = d->xpos[3 * body + 2];
+  tf.transform.rotation.w = d->xquat[4 * body];
+  tf.transform.rotation.x = d->xquat[4 * body + 1];
+  tf.transform.rotation.y = d->xquat[4 * body + 2];
+  tf.transform.rotation.z = d->xquat[4 * body + 3];
+  tf_broadcaster_.sendTransform(tf);
+}
+
+bool SimNode::applyPendingReset() {
+  if (!pending_reset_) return false;
+  const auto task = *pending_reset_;
+  pending_reset_.reset();
+  startEpisode(task);
+  return true;
+}
+
+void SimNode::runLockstep() {
+  while (ros::ok()) {
+    diagnostics_.update();
+    if (applyPendingReset()) continue;
+    if (paused_) {
+      queue_.callAvailable(ros::WallDuration(0.05));
+      continue;
+    }
+    const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(action_timeout_);
+    while (!awaited_answered_ && !pending_reset_ && !paused_ && ros::ok()) {
+      const ros::WallDuration left = deadline - ros::WallTime::now();
+      if (left <= ros::WallDuration(0)) break;
+      queue_.callAvailable(left);
+    }
+    if (pending_reset_ || paused_ || !ros::ok()) continue;
+    if (!awaited_answered_) {
+      ++timeouts_;
+      ROS_WARN_THROTTLE(5.0, "sim: no action for step %u within %.2f s: applying zeros (%lu so far)",
+                        msg_.step, action_timeout_, static_cast<unsigned long>(timeouts_));
+      action_.setZero();
+    }
+    stepOnce(action_);
+  }
+}
+
+void SimNode::runRealTime() {
+  ros::WallRate rate(rate_);
+  while (ros::ok()) {
+    queue_.callAvailable();
+    diagnostics_.update();
+    if (applyPendingReset() || paused_) {
+      rate.sleep();
+      continue;
+    }
+    // Hold the latest valid action for a while; after that a silent controller gets
+    // zeros, like a robot whose command stream stopped.
+    if (!have_action_ || ros::WallTime::now() - action_received_ > ros::WallDuration(action_hold_)) {
+      if (have_action_) ++timeouts_;
+      action_.setZero();
+      have_action_ = false;
+    }
+    stepOnce(action_);
+    rate.sleep();
+  }
+}
+
+void SimNode::logStatus(const cemrl::Transition& t) {
+  if (status_period_ <= 0) return;
+  const ros::WallTime now = ros::WallTime::now();
+  if ((now - last_status_).toSec() < status_period_) return;
+  last_status_ = now;
+  const bool velocity = t.task.family == cemrl::TaskFamily::GoalVelocity;
+  ROS_INFO("episode %lu step %4d | %s %+.2f%s | velocity %+.2f m/s | reward %+.3f | return %.1f",
+           static_cast<unsigned long>(t.episode), t.step,
+           velocity ? "goal velocity" : "goal direction", t.task.params[0],
+           velocity ? " m/s" : "", t.forward_velocity, t.reward, episode_return_);
+}
+
+void SimNode::onAction(const Action::ConstPtr& msg) {
+  Eigen::VectorXd action;
+  std::string reason;
+  if (!actionFromMsg(*msg, env_->actionDim(), action, reason)) {
+    ++invalid_;
+    ROS_WARN_THROTTLE(5.0, "sim: rejected action (%s); %lu rejected so far", reason.c_str(),
+                      static_cast<unsigned long>(invalid_));
+    return;
+  }
+  if (mode_ == Mode::Lockstep) {
+    // Only the answer to the transition just published counts; anything else is late,
+    // except answers to an episode's last transition, which nothing waits for.
+    if (msg->header.stamp == final_stamp_) return;
+    if (msg->header.stamp != awaited_stamp_ || awaited_answered_) {
+      ++late_;
+      return;
+    }
+    awaited_answered_ = true;
+  }
+  action_ = action;
+  action_received_ = ros::WallTime::now();
+  have_action_ = true;
+}
+
+bool SimNode::onReset(ResetEpisode::Request& req, ResetEpisode::Response& res) {
+  try {
+    std::optional<cemrl::Task> task;
+    if (req.use_task) task = fromMsg(req.task, env_->config().tasks.family);
+    if (task) validateTask(*task);
+    pending_reset_ = task;
+    res.success = true;
+    res.episode = static_cast<uint32_t>(episodes_ + 1);
+    res.message = "episode " + std::to_string(res.episode) + " starts with " +
+                  (task ? task->describe() : std::string("a drawn task"));
+  } catch (const std::exception& e) {
+    res.success = false;
+    res.message = e.what();
+  }
+  return true;
+}
+
+bool SimNode::onSetTask(SetTask::Request& req, SetTask::Response& res) {
+  try {
+    const cemrl::Task task = fromMsg(req.task, env_->config().tasks.family);
+    env_->setTask(task);
+    res.success = true;
+    res.message = "task " + task.describe() + " applies from the next step";
+    ROS_INFO("sim: %s", res.message.c_str());
+  } catch (const std::exception& e) {
+    res.success = false;
+    res.message = e.what();
+    ROS_WARN("sim: set_task refused: %s", e.what());
+  }
+  return true;
+}
+
+bool SimNode::onPause(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
+  paused_ = req.data;
+  res.success = true;
+  res.message = paused_ ? "paused" : "running";
+  return true;
+}
+
+void SimNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
+  const ros::WallTime now = ros::WallTime::now();
+  const double wall = (now - diag_wall_).toSec();
+  const double rate = wall > 0 ? (steps_ - diag_steps_) / wall : 0.0;
+  const double rtf = wall > 0 ? (env_->time() - diag_sim_time_) / wall : 0.0;
+  diag_wall_ = now;
+  diag_steps_ = steps_;
+  diag_sim_time_ = env_->time();
+  if (paused_) {
+    stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "paused");
+  } else if (mode_ == Mode::RealTime && rate < 0.8 * rate_) {
+    stat.summaryf(diagnostic_msgs::DiagnosticStatus::WARN, "stepping at %.1f Hz, below %.1f Hz",
+                  rate, rate_);
+  } else if (timeouts_ + invalid_ > 0 && rate > 0 && (timeouts_ + invalid_) * 10 > steps_) {
+    stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "many missing or invalid actions");
+  } else {
+    stat.summaryf(diagnostic_msgs::DiagnosticStatus::OK, "stepping at %.1f Hz", rate);
+  }
+  stat.add("mode", mode_ == Mode::Lockstep ? "lockstep" : "realtime");
+  stat.add("step rate (Hz)", rate);
+  stat.add("real-time factor", rtf);
+  stat.add("steps", steps_);
+  stat.add("episodes", episodes_);
+  stat.add("diverged episodes", diverged_);
+  stat.add("missing actions (timeout / stale)", timeouts_);
+  stat.add("late actions", late_);
+  stat.add("invalid actions (rejected)", invalid_);
+  stat.add("clipped action entries", clipped_);
+  stat.add("task", env_->currentTask().describe());
+}
+
+}  // namespace cemrl_ros
