@@ -101,7 +101,7 @@ if(CATKIN_ENABLE_TESTING)
     get_filename_component(area ${dir} NAME)
     catkin_add_gtest(${area}_${name} ${src})
     target_include_directories(${area}_${name} PRIVATE ${urdfdom_INCLUDE_DIRS})
-    target_link_libraries(${area}_${name} cemrl_core ${urdfdom_LIBRARIES})
+    target_link_libraries(${area}_${name} cemrl_core ${urdfdom_LIBRARIES} gtest_main)
   endforeach()
 
   # test/ros/<name>.test with a test/ros/<name>.cpp is a rostest driven by that gtest

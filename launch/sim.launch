@@ -1,6 +1,6 @@
 <launch>
-  <!-- One simulated robot: sim_node + robot_state_publisher, everything under `ns`. -->
-  <arg name="ns" default="" doc="namespace of this robot (several can run side by side)"/>
+  <!-- One simulated robot: sim_node + robot_state_publisher. Names are relative:
+       include it with ns="robot_1" to run several robots side by side. -->
   <arg name="robot" default="half_cheetah" doc="robot model: models/ROBOT.xml and models/ROBOT.urdf"/>
   <arg name="config" default="$(find cemrl_ros)/config/cheetah_non_stationary_vel.yaml"
        doc="YAML config file (its env section sets robot, tasks, trigger, episode length)"/>
@@ -15,7 +15,7 @@
   <arg name="output" default="screen" doc="where the nodes log: screen or log"/>
 
   <param name="/use_sim_time" value="$(arg use_sim_time)"/>
-  <group ns="$(arg ns)">
+  <group>
     <param name="robot_description" textfile="$(find cemrl_ros)/models/$(arg robot).urdf"/>
     <node pkg="cemrl_ros" type="sim_node" name="sim" output="$(arg output)" required="true">
       <rosparam command="load" file="$(arg config)"/>
