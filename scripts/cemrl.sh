@@ -98,6 +98,6 @@ case "$cmd" in
   bench)
     install_packages; build; ros_env
     "$ws/devel/lib/cemrl_ros/env_step_bench"
-    rostest cemrl_ros lockstep_bench.launch ;;
+    roslaunch "$repo/bench/lockstep_bench.launch" ;;
   *) sed -n '2,9p' "$0"; [ "$cmd" = help ] || exit 2 ;;
 esac

@@ -5,10 +5,12 @@
 namespace cemrl_ros {
 
 GaitNode::GaitNode(ros::NodeHandle nh, ros::NodeHandle pnh) {
-  // Default phases: a bounding gait, back and front legs half a cycle apart.
-  const std::vector<double> default_phases = {0.0, 0.7, 1.4, M_PI, M_PI + 0.7, M_PI + 1.4};
-  gait_ = std::make_unique<cemrl::SineGait>(pnh.param("frequency", 2.0),
-                                            pnh.param("amplitude", 0.8),
+  // Defaults from a grid search on the half-cheetah (frequency, amplitude, phases): a
+  // bound with the front leg a quarter cycle behind the back leg, about 1.6 m/s.
+  const double q = M_PI / 2;
+  const std::vector<double> default_phases = {0.0, 0.0, 0.0, q, q, q};
+  gait_ = std::make_unique<cemrl::SineGait>(pnh.param("frequency", 4.0),
+                                            pnh.param("amplitude", 0.6),
                                             pnh.param("phases", default_phases));
   action_ = Eigen::VectorXd::Zero(gait_->actionDim());
   action_pub_ = nh.advertise<Action>("action", 10);
