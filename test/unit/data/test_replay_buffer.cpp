@@ -1,0 +1,129 @@
+// Replay buffer: exact T-step contexts at episode boundaries, ring overwrite, next
+// slots, sampling, snapshots.
+#include <gtest/gtest.h>
+
+#include "cemrl/data/replay_buffer.h"
+
+namespace cemrl {
+namespace {
+
+// A transition whose every entry encodes (episode, step), so windows can be checked.
+float code(uint64_t episode, int step) { return static_cast<float>(episode * 1000 + step); }
+
+void addEpisode(ReplayBuffer& buffer, uint64_t episode, int steps) {
+  for (int t = 1; t <= steps; ++t) {
+    const float c = code(episode, t);
+    buffer.add(episode, t, Eigen::VectorXf::Constant(2, c), Eigen::VectorXf::Constant(1, c), c,
+               Eigen::VectorXf::Constant(2, c + 0.5f), t == steps, 0.0f);
+  }
+}
+
+TEST(ReplayBuffer, ContextsStopAtEpisodeStartAndArePadded) {
+  ReplayBuffer buffer(100, 2, 1, 1);
+  addEpisode(buffer, 1, 5);
+  addEpisode(buffer, 2, 6);
+  const int T = 3;
+  // Slot 5 is episode 2 step 1: no context, although episode 1 precedes it.
+  // Slot 6 is episode 2 step 2: one context entry (step 1).
+  // Slot 9 is episode 2 step 5: steps 2, 3, 4.
+  const std::vector<int> slots = {5, 6, 9, 2};
+  Eigen::MatrixXf features, mask;
+  buffer.gatherContexts(slots, T, features, mask);
+  ASSERT_EQ(features.rows(), buffer.featureDim());
+  ASSERT_EQ(features.cols(), T * 4);
+  EXPECT_EQ(mask.col(0).sum(), 0.0f);
+  EXPECT_EQ(features.block(0, 0, features.rows(), T).cwiseAbs().sum(), 0.0f);
+  EXPECT_EQ(mask.col(1), Eigen::Vector3f(0, 0, 1));
+  EXPECT_EQ(features(0, 1 * T + 2), code(2, 1));
+  EXPECT_EQ(mask.col(2), Eigen::Vector3f(1, 1, 1));
+  for (int k = 0; k < T; ++k) {
+    const float c = code(2, 2 + k);  // oldest first
+    EXPECT_EQ(features(0, 2 * T + k), c);               // s
+    EXPECT_EQ(features(2, 2 * T + k), c);               // a
+    EXPECT_EQ(features(3, 2 * T + k), c);               // r
+    EXPECT_EQ(features(4, 2 * T + k), c + 0.5f);        // s'
+  }
+  EXPECT_EQ(mask.col(3), Eigen::Vector3f(0, 1, 1));     // episode 1 step 3
+  EXPECT_EQ(buffer.contextLength(9, 10), 4);
+  EXPECT_EQ(buffer.contextLength(5, 10), 0);
+}
+
+TEST(ReplayBuffer, RingOverwriteNeverGivesStaleContext) {
+  ReplayBuffer buffer(8, 2, 1, 1);
+  addEpisode(buffer, 1, 6);
+  addEpisode(buffer, 2, 6);  // overwrites episode 1 steps 1-4
+  EXPECT_EQ(buffer.size(), 8);
+  EXPECT_EQ(buffer.totalAdded(), 12u);
+  // Oldest is episode 1 step 5; its predecessors were overwritten.
+  const int oldest = buffer.slot(0);
+  EXPECT_EQ(buffer.step(oldest), 5);
+  EXPECT_EQ(buffer.contextLength(oldest, 4), 0);
+  EXPECT_EQ(buffer.contextLength(buffer.slot(1), 4), 1);
+  // The newest (episode 2 step 6) sees its 5 predecessors (T = 5), all of episode 2.
+  const int newest = buffer.slot(7);
+  EXPECT_EQ(buffer.contextLength(newest, 10), 5);
+}
+
+TEST(ReplayBuffer, GapsInAnEpisodeCutTheWindow) {
+  ReplayBuffer buffer(20, 2, 1, 1);
+  const Eigen::VectorXf s = Eigen::VectorXf::Zero(2), a = Eigen::VectorXf::Zero(1);
+  for (int t : {1, 2, 4, 5}) buffer.add(7, t, s, a, 0.0f, s, false);  // step 3 was lost
+  EXPECT_EQ(buffer.contextLength(3, 5), 1);
+  EXPECT_EQ(buffer.contextLength(2, 5), 0);
+}
+
+TEST(ReplayBuffer, NextSlotStaysInTheEpisode) {
+  ReplayBuffer buffer(100, 2, 1, 1);
+  addEpisode(buffer, 1, 3);
+  addEpisode(buffer, 2, 3);
+  EXPECT_EQ(buffer.nextSlot(0), 1);
+  EXPECT_EQ(buffer.nextSlot(2), 2) << "last step of episode 1";
+  EXPECT_EQ(buffer.nextSlot(5), 5) << "newest transition";
+}
+
+TEST(ReplayBuffer, SamplingIsSeededAndHonoursMinimumContext) {
+  ReplayBuffer buffer(100, 2, 1, 1);
+  for (uint64_t e = 1; e <= 5; ++e) addEpisode(buffer, e, 10);
+  std::mt19937_64 rng_a(3), rng_b(3);
+  std::vector<int> a, b;
+  buffer.sample(64, rng_a, a, 1);
+  buffer.sample(64, rng_b, b, 1);
+  EXPECT_EQ(a, b);
+  for (int s : a) EXPECT_GE(buffer.step(s), 2);
+}
+
+TEST(ReplayBuffer, RejectsBadTransitions) {
+  ReplayBuffer buffer(10, 2, 1, 1);
+  const Eigen::VectorXf s = Eigen::VectorXf::Zero(2), a = Eigen::VectorXf::Zero(1);
+  EXPECT_THROW(buffer.add(1, 1, Eigen::VectorXf::Zero(3), a, 0.0f, s, false), std::invalid_argument);
+  EXPECT_THROW(buffer.add(1, 1, s, Eigen::VectorXf::Zero(2), 0.0f, s, false), std::invalid_argument);
+  EXPECT_THROW(buffer.add(1, 1, s, a, std::nanf(""), s, false), std::invalid_argument);
+  EXPECT_THROW(buffer.add(1, 0, s, a, 0.0f, s, false), std::invalid_argument);
+  EXPECT_EQ(buffer.size(), 0);
+}
+
+TEST(ReplayBuffer, SnapshotRoundTripAndRefusals) {
+  ReplayBuffer buffer(8, 2, 1, 1);
+  addEpisode(buffer, 1, 6);
+  addEpisode(buffer, 2, 5);
+  buffer.latents()(0, 3) = 0.25f;
+  const std::vector<uint8_t> image = buffer.serialize();
+  ReplayBuffer copy(8, 2, 1, 1);
+  copy.deserialize(image);
+  EXPECT_EQ(copy.size(), buffer.size());
+  EXPECT_EQ(copy.totalAdded(), buffer.totalAdded());
+  EXPECT_EQ(copy.states(), buffer.states());
+  EXPECT_EQ(copy.latents()(0, 3), 0.25f);
+  for (int i = 0; i < 8; ++i) EXPECT_EQ(copy.contextLength(i, 4), buffer.contextLength(i, 4));
+
+  ReplayBuffer other(16, 2, 1, 1);
+  EXPECT_THROW(other.deserialize(image), std::runtime_error);
+  std::vector<uint8_t> cut(image.begin(), image.begin() + image.size() / 2);
+  ReplayBuffer target(8, 2, 1, 1);
+  addEpisode(target, 9, 2);
+  EXPECT_THROW(target.deserialize(cut), std::runtime_error);
+  EXPECT_EQ(target.size(), 2) << "a refused snapshot leaves the buffer as it was";
+}
+
+}  // namespace
+}  // namespace cemrl
