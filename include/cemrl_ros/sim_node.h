@@ -54,6 +54,7 @@ class SimNode {
   double rate_ = 20.0;
   double action_timeout_ = 0.5;
   double action_hold_ = 0.5;
+  double startup_timeout_ = 10.0;
   uint64_t seed_ = 0;
   bool publish_clock_ = false;
   double status_period_ = 1.0;

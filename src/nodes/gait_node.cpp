@@ -4,6 +4,8 @@
 
 int main(int argc, char** argv) {
   ros::init(argc, argv, "gait");
+  // Outlives the node object, so that a fatal error is still logged after it is gone.
+  ros::NodeHandle keep_alive;
   try {
     cemrl_ros::GaitNode node(ros::NodeHandle(), ros::NodeHandle("~"));
     ros::spin();

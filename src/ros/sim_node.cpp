@@ -26,6 +26,7 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
   rate_ = pnh_.param("rate", 1.0 / env_->dt());
   action_timeout_ = pnh_.param("action_timeout", 0.5);
   action_hold_ = pnh_.param("action_hold", 0.5);
+  startup_timeout_ = pnh_.param("startup_timeout", 10.0);
   seed_ = static_cast<uint64_t>(pnh_.param("seed", 0));
   const std::string split = pnh_.param<std::string>("task_split", "train");
   if (split != "train" && split != "test") {
@@ -72,6 +73,14 @@ void SimNode::run() {
   // by the stepping loop itself.
   ros::AsyncSpinner spinner(1);
   spinner.start();
+  if (mode_ == Mode::Lockstep) {
+    // The first transition is only worth publishing once someone can answer it.
+    const ros::WallTime give_up = ros::WallTime::now() + ros::WallDuration(startup_timeout_);
+    while (ros::ok() && ros::WallTime::now() < give_up &&
+           (transition_pub_.getNumSubscribers() == 0 || action_sub_.getNumPublishers() == 0)) {
+      queue_.callAvailable(ros::WallDuration(0.05));
+    }
+  }
   diag_wall_ = last_status_ = ros::WallTime::now();
   startEpisode(std::nullopt);
   if (mode_ == Mode::Lockstep) {
@@ -246,7 +255,7 @@ bool SimNode::onReset(ResetEpisode::Request& req, ResetEpisode::Response& res) {
   try {
     std::optional<cemrl::Task> task;
     if (req.use_task) task = fromMsg(req.task, env_->config().tasks.family);
-    if (task) validateTask(*task);
+    if (task) env_->checkTaskFits(*task);
     pending_reset_ = task;
     res.success = true;
     res.episode = static_cast<uint32_t>(episodes_ + 1);

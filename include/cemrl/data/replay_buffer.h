@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <random>
+#include <unordered_map>
 #include <vector>
 
 #include <Eigen/Core>
@@ -11,8 +12,10 @@ namespace cemrl {
 // One replay buffer for all tasks (task identity is unknown in non-stationary settings).
 // A ring of transitions stored column-wise as float32. Each stored transition can be
 // given back with its exact T-step context: the T transitions before it in the same
-// episode, never crossing episodes, zero-padded (masked) at the episode start. Contexts
-// are gathered from the ring on demand; no window is stored twice.
+// episode, never crossing episodes, zero-padded (masked) at the episode start. Every
+// transition links to its predecessor in the episode, so episodes from several robots
+// may arrive interleaved; contexts are gathered by following the links on demand, and
+// no window is stored twice.
 class ReplayBuffer {
  public:
   ReplayBuffer(int capacity, int obs_dim, int action_dim, int latent_dim);
@@ -76,6 +79,9 @@ class ReplayBuffer {
  private:
   // Slot of the transition `back` places before `slot` in the same episode, or -1.
   int previousInEpisode(int slot, int back) const;
+  // The link from `slot` to its predecessor, if that still holds the right transition.
+  int previousLink(int slot) const;
+  void rebuildEpisodeIndex();
 
   int capacity_, obs_dim_, action_dim_, latent_dim_;
   int size_ = 0;
@@ -87,6 +93,8 @@ class ReplayBuffer {
   std::vector<uint64_t> episode_;
   std::vector<int> step_;
   std::vector<float> task_param_;
+  std::vector<int> prev_, next_;  // links within the episode, -1 for none
+  std::unordered_map<uint64_t, int> last_slot_;  // newest stored slot of each episode
 };
 
 }  // namespace cemrl

@@ -30,6 +30,10 @@ struct TriggerConfig {
   int max_interval_steps = 300;
   double landmark_spacing = 10.0;  // location trigger: m between landmarks
   double landmark_jitter = 5.0;    // m, U[0, jitter] added to each spacing
+
+  // Keys of a trigger mapping; missing ones keep the values of `defaults`.
+  static TriggerConfig fromYaml(const YAML::Node& node, const std::string& where,
+                                TriggerConfig defaults);
 };
 
 struct EnvConfig {

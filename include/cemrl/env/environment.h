@@ -44,6 +44,10 @@ class Environment {
   // std::invalid_argument for a task that does not fit this environment.
   void setTask(const Task& task);
 
+  // Throws std::invalid_argument for a task that does not fit this environment (wrong
+  // family, bad parameters).
+  void checkTaskFits(const Task& task) const;
+
   const Task& currentTask() const { return task_; }
   bool episodeOver() const { return episode_over_; }
   int lastClippedCount() const { return clipped_; }
@@ -58,7 +62,6 @@ class Environment {
 
  private:
   double taskReward(double velocity, double ctrl_cost) const;
-  void checkTaskFits(const Task& task) const;
 
   EnvConfig config_;
   MujocoSim sim_;

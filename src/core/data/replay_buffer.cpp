@@ -21,6 +21,8 @@ ReplayBuffer::ReplayBuffer(int capacity, int obs_dim, int action_dim, int latent
   episode_.assign(capacity, 0);
   step_.assign(capacity, 0);
   task_param_.assign(capacity, 0.0f);
+  prev_.assign(capacity, -1);
+  next_.assign(capacity, -1);
 }
 
 void ReplayBuffer::add(uint64_t episode, int step, const Eigen::Ref<const Eigen::VectorXf>& state,
@@ -41,6 +43,21 @@ void ReplayBuffer::add(uint64_t episode, int step, const Eigen::Ref<const Eigen:
   }
   if (step < 1) throw std::invalid_argument("ReplayBuffer::add: step must be >= 1");
   const int s = head_;
+  if (size_ == capacity_) {
+    // Overwriting the oldest transition: unlink it from its episode.
+    if (next_[s] >= 0 && prev_[next_[s]] == s) prev_[next_[s]] = -1;
+    auto it = last_slot_.find(episode_[s]);
+    if (it != last_slot_.end() && it->second == s) last_slot_.erase(it);
+  }
+  prev_[s] = -1;
+  next_[s] = -1;
+  auto last = last_slot_.find(episode);
+  if (last != last_slot_.end() && step_[last->second] == step - 1 &&
+      episode_[last->second] == episode) {
+    prev_[s] = last->second;
+    next_[last->second] = s;
+  }
+  last_slot_[episode] = s;
   states_.col(s) = state;
   actions_.col(s) = action;
   rewards_[s] = reward;
@@ -60,20 +77,23 @@ int ReplayBuffer::slot(int i) const {
   return (oldest + i) % capacity_;
 }
 
+int ReplayBuffer::previousLink(int slot) const {
+  const int j = prev_[slot];
+  // Links are made only between consecutive steps of one episode (a dropped message
+  // leaves a gap: the window stops there); the check catches an overwritten slot.
+  if (j < 0 || episode_[j] != episode_[slot] || step_[j] != step_[slot] - 1) return -1;
+  return j;
+}
+
 int ReplayBuffer::previousInEpisode(int slot, int back) const {
-  const int oldest = size_ < capacity_ ? 0 : head_;
-  const int age_index = (slot - oldest + capacity_) % capacity_;
-  if (back > age_index) return -1;  // overwritten or never written
-  const int j = (slot - back + capacity_) % capacity_;
-  // The step check makes the context exact even where transitions of an episode
-  // went missing (a dropped message): the window stops at the gap.
-  if (episode_[j] != episode_[slot] || step_[j] != step_[slot] - back) return -1;
+  int j = slot;
+  for (int k = 0; k < back && j >= 0; ++k) j = previousLink(j);
   return j;
 }
 
 int ReplayBuffer::contextLength(int slot, int T) const {
   int n = 0;
-  while (n < T && previousInEpisode(slot, n + 1) >= 0) ++n;
+  for (int j = previousLink(slot); n < T && j >= 0; j = previousLink(j)) ++n;
   return n;
 }
 
@@ -113,8 +133,9 @@ void ReplayBuffer::gatherContexts(const std::vector<int>& slots, int T, Eigen::M
   features.resize(featureDim(), static_cast<Eigen::Index>(T) * B);
   mask.resize(T, B);
   for (int b = 0; b < B; ++b) {
-    for (int k = 0; k < T; ++k) {
-      const int j = previousInEpisode(slots[b], T - k);
+    // Walk back from the target, filling from the newest entry (k = T - 1) down.
+    int j = previousLink(slots[b]);
+    for (int k = T - 1; k >= 0; --k) {
       auto col = features.col(static_cast<Eigen::Index>(b) * T + k);
       if (j < 0) {
         col.setZero();
@@ -122,6 +143,7 @@ void ReplayBuffer::gatherContexts(const std::vector<int>& slots, int T, Eigen::M
       } else {
         writeFeature(*this, j, col);
         mask(k, b) = 1.0f;
+        j = previousLink(j);
       }
     }
   }
@@ -133,10 +155,18 @@ void ReplayBuffer::gatherFeatures(const std::vector<int>& slots, Eigen::MatrixXf
 }
 
 int ReplayBuffer::nextSlot(int slot) const {
-  const int j = (slot + 1) % capacity_;
-  const int newest = (head_ - 1 + capacity_) % capacity_;
-  if (slot == newest || episode_[j] != episode_[slot] || step_[j] != step_[slot] + 1) return slot;
+  const int j = next_[slot];
+  if (j < 0 || prev_[j] != slot || episode_[j] != episode_[slot]) return slot;
   return j;
+}
+
+void ReplayBuffer::rebuildEpisodeIndex() {
+  last_slot_.clear();
+  for (int i = 0; i < size_; ++i) {
+    const int s = slot(i);
+    auto it = last_slot_.find(episode_[s]);
+    if (it == last_slot_.end() || step_[s] > step_[it->second]) last_slot_[episode_[s]] = s;
+  }
 }
 
 // ---------------------------------------------------------------- snapshot
@@ -176,16 +206,21 @@ std::vector<uint8_t> ReplayBuffer::serialize() const {
   w.value(kSnapshotMagic);
   for (int v : {capacity_, obs_dim_, action_dim_, latent_dim_, size_, head_}) w.value(v);
   w.value(total_added_);
-  auto floats = [&](const float* p, Eigen::Index n) { w.raw(p, sizeof(float) * n); };
-  floats(states_.data(), states_.size());
-  floats(actions_.data(), actions_.size());
-  floats(next_states_.data(), next_states_.size());
-  floats(latents_.data(), latents_.size());
-  floats(rewards_.data(), rewards_.size());
-  w.raw(done_.data(), done_.size());
-  w.raw(episode_.data(), sizeof(uint64_t) * episode_.size());
-  w.raw(step_.data(), sizeof(int) * step_.size());
-  w.raw(task_param_.data(), sizeof(float) * task_param_.size());
+  // The ring fills slots 0, 1, ... so slots [0, size) are exactly the used ones: a
+  // snapshot grows with the data, not with the capacity.
+  const size_t n = static_cast<size_t>(size_);
+  auto floats = [&](const Eigen::MatrixXf& m) { w.raw(m.data(), sizeof(float) * m.rows() * n); };
+  floats(states_);
+  floats(actions_);
+  floats(next_states_);
+  floats(latents_);
+  w.raw(rewards_.data(), sizeof(float) * n);
+  w.raw(done_.data(), n);
+  w.raw(episode_.data(), sizeof(uint64_t) * n);
+  w.raw(step_.data(), sizeof(int) * n);
+  w.raw(task_param_.data(), sizeof(float) * n);
+  w.raw(prev_.data(), sizeof(int) * n);
+  w.raw(next_.data(), sizeof(int) * n);
   return out;
 }
 
@@ -211,20 +246,33 @@ void ReplayBuffer::deserialize(const std::vector<uint8_t>& bytes) {
   }
   // Read into a copy first so that a truncated image leaves this buffer untouched.
   ReplayBuffer tmp(capacity_, obs_dim_, action_dim_, latent_dim_);
-  auto floats = [&](float* p, Eigen::Index n) { r.raw(p, sizeof(float) * n); };
-  floats(tmp.states_.data(), tmp.states_.size());
-  floats(tmp.actions_.data(), tmp.actions_.size());
-  floats(tmp.next_states_.data(), tmp.next_states_.size());
-  floats(tmp.latents_.data(), tmp.latents_.size());
-  floats(tmp.rewards_.data(), tmp.rewards_.size());
-  r.raw(tmp.done_.data(), tmp.done_.size());
-  r.raw(tmp.episode_.data(), sizeof(uint64_t) * tmp.episode_.size());
-  r.raw(tmp.step_.data(), sizeof(int) * tmp.step_.size());
-  r.raw(tmp.task_param_.data(), sizeof(float) * tmp.task_param_.size());
+  if (size < capacity_ && head != size) {
+    throw std::runtime_error("replay buffer snapshot is corrupted (size/head)");
+  }
+  const size_t n = static_cast<size_t>(size);
+  auto floats = [&](Eigen::MatrixXf& m) { r.raw(m.data(), sizeof(float) * m.rows() * n); };
+  floats(tmp.states_);
+  floats(tmp.actions_);
+  floats(tmp.next_states_);
+  floats(tmp.latents_);
+  r.raw(tmp.rewards_.data(), sizeof(float) * n);
+  r.raw(tmp.done_.data(), n);
+  r.raw(tmp.episode_.data(), sizeof(uint64_t) * n);
+  r.raw(tmp.step_.data(), sizeof(int) * n);
+  r.raw(tmp.task_param_.data(), sizeof(float) * n);
+  r.raw(tmp.prev_.data(), sizeof(int) * n);
+  r.raw(tmp.next_.data(), sizeof(int) * n);
+  for (int i = 0; i < size; ++i) {
+    if (tmp.prev_[i] < -1 || tmp.prev_[i] >= capacity_ || tmp.next_[i] < -1 ||
+        tmp.next_[i] >= capacity_) {
+      throw std::runtime_error("replay buffer snapshot is corrupted (links)");
+    }
+  }
   if (r.pos != bytes.size()) throw std::runtime_error("replay buffer snapshot has trailing bytes");
   tmp.size_ = size;
   tmp.head_ = head;
   tmp.total_added_ = total;
+  tmp.rebuildEpisodeIndex();
   *this = std::move(tmp);
 }
 

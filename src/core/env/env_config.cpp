@@ -26,6 +26,18 @@ TriggerMode triggerModeFromString(const std::string& name) {
                               "' (known: none, time, location, command)");
 }
 
+TriggerConfig TriggerConfig::fromYaml(const YAML::Node& node, const std::string& where,
+                                      TriggerConfig c) {
+  ConfigReader r(node, where);
+  c.mode = triggerModeFromString(r.get("mode", toString(c.mode)));
+  c.min_interval_steps = r.get("min_interval_steps", c.min_interval_steps);
+  c.max_interval_steps = r.get("max_interval_steps", c.max_interval_steps);
+  c.landmark_spacing = r.get("landmark_spacing", c.landmark_spacing);
+  c.landmark_jitter = r.get("landmark_jitter", c.landmark_jitter);
+  r.finish();
+  return c;
+}
+
 EnvConfig EnvConfig::fromYaml(const YAML::Node& env) {
   EnvConfig c;
   ConfigReader r(env, "env");
@@ -49,13 +61,7 @@ EnvConfig EnvConfig::fromYaml(const YAML::Node& env) {
   c.tasks.seed = tasks.get("seed", c.tasks.seed);
   tasks.finish();
 
-  ConfigReader trig(r.child("trigger"), "env.trigger");
-  c.trigger.mode = triggerModeFromString(trig.get("mode", toString(c.trigger.mode)));
-  c.trigger.min_interval_steps = trig.get("min_interval_steps", c.trigger.min_interval_steps);
-  c.trigger.max_interval_steps = trig.get("max_interval_steps", c.trigger.max_interval_steps);
-  c.trigger.landmark_spacing = trig.get("landmark_spacing", c.trigger.landmark_spacing);
-  c.trigger.landmark_jitter = trig.get("landmark_jitter", c.trigger.landmark_jitter);
-  trig.finish();
+  c.trigger = TriggerConfig::fromYaml(r.child("trigger"), "env.trigger", c.trigger);
 
   r.finish();
   c.validate();

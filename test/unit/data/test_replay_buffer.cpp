@@ -72,6 +72,24 @@ TEST(ReplayBuffer, GapsInAnEpisodeCutTheWindow) {
   EXPECT_EQ(buffer.contextLength(2, 5), 0);
 }
 
+TEST(ReplayBuffer, InterleavedEpisodesFromSeveralRobotsKeepTheirContexts) {
+  ReplayBuffer buffer(100, 2, 1, 1);
+  for (int t = 1; t <= 6; ++t) {
+    for (uint64_t robot : {11, 22}) {
+      const float c = code(robot, t);
+      buffer.add(robot, t, Eigen::VectorXf::Constant(2, c), Eigen::VectorXf::Constant(1, c), c,
+                 Eigen::VectorXf::Constant(2, c), false);
+    }
+  }
+  // Slot 10 is robot 11 step 6; its context is robot 11 steps 3, 4, 5.
+  Eigen::MatrixXf features, mask;
+  buffer.gatherContexts({10}, 3, features, mask);
+  EXPECT_EQ(mask.col(0), Eigen::Vector3f(1, 1, 1));
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(features(0, k), code(11, 3 + k));
+  EXPECT_EQ(buffer.nextSlot(8), 10) << "robot 11 step 5 -> step 6, across robot 22's slot";
+  EXPECT_EQ(buffer.nextSlot(11), 11);
+}
+
 TEST(ReplayBuffer, NextSlotStaysInTheEpisode) {
   ReplayBuffer buffer(100, 2, 1, 1);
   addEpisode(buffer, 1, 3);

@@ -1,0 +1,361 @@
+// Learning benchmarks of our own network code, one thread: a full SAC update, the CEMRL
+// ELBO training step (PEARL widths and the released widths) and the per-tick latencies
+// (belief over the context window, deterministic policy forward at batch 1).
+// bench/pytorch_baseline.py does the same computations in PyTorch and
+// bench/run_learning_bench.sh prints both side by side.
+//
+// Output: human-readable lines, plus one machine-readable line per measurement:
+//   RESULT <key> step <median ms> <min ms> <median process CPU ms> <matrix-product FLOPs>
+//   RESULT <key> latency <p50 us> <p99 us> 0 0
+// (CPU time is less sensitive than wall time to other work on a shared machine.)
+//
+// Usage: learning_bench [--rounds N] [--calls N] [--quick] [--only key,key,...]
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "cemrl/data/normalizer.h"
+#include "cemrl/model/decoder.h"
+#include "cemrl/model/elbo.h"
+#include "cemrl/model/gmm_encoder.h"
+#include "cemrl/model/sac.h"
+#include "cemrl/model/task_inference.h"
+#include "cemrl/nn/adam.h"
+#include "cemrl/nn/param.h"
+#include "cemrl/nn/random.h"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using Widths = std::vector<long>;
+
+// Cheetah shapes (cemrl.md sections 6-7).
+constexpr int kObs = 20;
+constexpr int kAction = 6;
+constexpr int kLatent = 1;
+constexpr int kFeature = 2 * kObs + kAction + 1;  // [s, a, r, s'] = 47
+constexpr int kBatch = 256;
+
+struct Options {
+  int rounds = 7;     // timed rounds per training step; the median is reported
+  int calls = 20000;  // timed calls per latency measurement
+  double step_scale = 1.0;
+  std::string only;  // comma-separated keys to run; empty: all
+
+  bool wanted(const std::string& key) const {
+    return only.empty() || ("," + only + ",").find("," + key + ",") != std::string::npos;
+  }
+};
+
+double msSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+// Process CPU time (all threads), ms.
+double cpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+double percentile(const std::vector<double>& sorted, double p) {
+  const std::size_t i = static_cast<std::size_t>(p * static_cast<double>(sorted.size() - 1) + 0.5);
+  return sorted[std::min(i, sorted.size() - 1)];
+}
+
+// ------------------------------------------------------------------ FLOP counts
+// Matrix products of an MLP with the given widths on n samples, 2*m*n*k each.
+double forwardFlops(const Widths& w, long n) {
+  double f = 0.0;
+  for (std::size_t i = 0; i + 1 < w.size(); ++i) f += 2.0 * n * w[i] * w[i + 1];
+  return f;
+}
+
+// Backward: every layer's weight gradient, and the input gradient of every layer but the
+// first unless first_input_grad (an input that needs a gradient: the critics' action in
+// the actor loss, the decoder's z).
+double backwardFlops(const Widths& w, long n, bool first_input_grad) {
+  double f = 2.0 * forwardFlops(w, n);
+  if (!first_input_grad) f -= 2.0 * n * w[0] * w[1];
+  return f;
+}
+
+struct FlopItem {
+  std::string what;
+  double flops;
+};
+
+double printFlops(const char* title, const std::vector<FlopItem>& items) {
+  double total = 0.0;
+  std::printf("FLOPs assumed for %s (matrix products only, 2*m*n*k each):\n", title);
+  for (const auto& item : items) {
+    std::printf("  %-62s %8.1f MFLOP\n", item.what.c_str(), item.flops * 1e-6);
+    total += item.flops;
+  }
+  std::printf("  %-62s %8.1f MFLOP\n", "total", total * 1e-6);
+  return total;
+}
+
+Widths withHidden(long in, const std::vector<long>& hidden, long out) {
+  Widths w = {in};
+  w.insert(w.end(), hidden.begin(), hidden.end());
+  w.push_back(out);
+  return w;
+}
+
+double sacFlops(long batch) {
+  const Widths pol = withHidden(kObs + kLatent, {300, 300, 300}, 2 * kAction);
+  const Widths q = withHidden(kObs + kLatent + kAction, {300, 300, 300}, 1);
+  return printFlops(
+      "the SAC update (batch 256, 3x300)",
+      {{"policy forward on [s, z]", forwardFlops(pol, batch)},
+       {"2 critics forward on [s, z, a~pi] (actor loss)", 2 * forwardFlops(q, batch)},
+       {"2 critics backward incl. input grads (to a~pi)", 2 * backwardFlops(q, batch, true)},
+       {"policy backward (no input grad at its first layer)", backwardFlops(pol, batch, false)},
+       {"policy forward on [s', z'] (target)", forwardFlops(pol, batch)},
+       {"2 target critics forward", 2 * forwardFlops(q, batch)},
+       {"2 critics forward on [s, z, a_batch]", 2 * forwardFlops(q, batch)},
+       {"2 critics backward (no input grad)", 2 * backwardFlops(q, batch, false)}});
+}
+
+double elboFlops(const char* title, long enc_width, long dec_width, long batch, int t, int k,
+                 int d) {
+  const long columns = static_cast<long>(t) * batch;
+  const long decoded = static_cast<long>(k) * batch;
+  const Widths enc = withHidden(kFeature, {enc_width, enc_width, enc_width}, k + 2 * k * d);
+  const Widths dec_s = withHidden(kObs + kAction + d, {dec_width, dec_width}, kObs);
+  const Widths dec_r = withHidden(kObs + kAction + d, {dec_width, dec_width}, 1);
+  return printFlops(
+      title,
+      {{"encoder forward on T*B = " + std::to_string(columns) + " transitions",
+        forwardFlops(enc, columns)},
+       {"encoder backward (no input grad)", backwardFlops(enc, columns, false)},
+       {"state decoder forward on K*B = " + std::to_string(decoded), forwardFlops(dec_s, decoded)},
+       {"state decoder backward incl. input grad (to z)", backwardFlops(dec_s, decoded, true)},
+       {"reward decoder forward", forwardFlops(dec_r, decoded)},
+       {"reward decoder backward incl. input grad (to z)", backwardFlops(dec_r, decoded, true)}});
+}
+
+// ------------------------------------------------------------------ timing helpers
+template <typename Step>
+void timeStep(const char* key, const Options& opt, int steps_per_round, double flops, Step step) {
+  steps_per_round = std::max(1, static_cast<int>(steps_per_round * opt.step_scale));
+  for (int i = 0; i < std::max(3, steps_per_round / 2); ++i) step();  // warm-up
+  std::vector<double> per_step, cpu_per_step;
+  for (int r = 0; r < opt.rounds; ++r) {
+    const double cpu_start = cpuMs();
+    const auto start = Clock::now();
+    for (int i = 0; i < steps_per_round; ++i) step();
+    per_step.push_back(msSince(start) / steps_per_round);
+    cpu_per_step.push_back((cpuMs() - cpu_start) / steps_per_round);
+  }
+  const double med = median(per_step);
+  const double best = *std::min_element(per_step.begin(), per_step.end());
+  const double cpu = median(cpu_per_step);
+  std::printf(
+      "%-14s median %.3f ms, min %.3f ms, cpu %.3f ms (%d rounds x %d steps), %.1f GFLOP/s\n", key,
+      med, best, cpu, opt.rounds, steps_per_round, flops / (med * 1e6));
+  std::printf("RESULT %s step %.6f %.6f %.6f %.0f\n", key, med, best, cpu, flops);
+  std::fflush(stdout);
+}
+
+volatile float g_sink = 0.0f;  // keeps the timed calls from being optimised away
+
+template <typename Call>
+void timeLatency(const char* key, const Options& opt, Call call) {
+  for (int i = 0; i < std::max(200, opt.calls / 10); ++i) g_sink = g_sink + call();  // warm-up
+  std::vector<double> us(static_cast<std::size_t>(opt.calls));
+  for (int i = 0; i < opt.calls; ++i) {
+    const auto start = Clock::now();
+    const float v = call();
+    us[static_cast<std::size_t>(i)] =
+        std::chrono::duration<double, std::micro>(Clock::now() - start).count();
+    g_sink = g_sink + v;
+  }
+  std::sort(us.begin(), us.end());
+  const double p50 = percentile(us, 0.50), p99 = percentile(us, 0.99);
+  std::printf("%-14s p50 %.1f us, p99 %.1f us, max %.1f us (%d calls)\n", key, p50, p99, us.back(),
+              opt.calls);
+  std::printf("RESULT %s latency %.3f %.3f 0 0\n", key, p50, p99);
+  std::fflush(stdout);
+}
+
+// ------------------------------------------------------------------ benchmarks
+void benchSac(const Options& opt) {
+  cemrl::SacConfig config;
+  config.obs_dim = kObs;
+  config.latent_dim = kLatent;
+  config.action_dim = kAction;
+  config.hidden_sizes = {300, 300, 300};
+  config.seed = 1;
+  cemrl::Sac<float> sac(config);
+  std::mt19937_64 rng(2);
+  cemrl::SacBatch<float> batch;
+  batch.resize(config, kBatch);
+  cemrl::nn::fillNormal(batch.obs, rng);
+  cemrl::nn::fillUniform(batch.z, rng, 0.0, 3.0);
+  cemrl::nn::fillUniform(batch.action, rng, -1.0, 1.0);
+  cemrl::nn::fillNormal(batch.reward, rng);
+  cemrl::nn::fillNormal(batch.next_obs, rng);
+  batch.next_z = batch.z;
+  batch.not_done.setOnes();
+  const double flops = sacFlops(kBatch);
+  timeStep("sac_update", opt, 20, flops, [&] { sac.update(batch, rng); });
+}
+
+// Windows of the ELBO batch: most full, every 8th one shorter (episode starts), none empty.
+// Shared with pytorch_baseline.py, which builds the same mask.
+Eigen::MatrixXf benchMask(int t, int batch) {
+  Eigen::MatrixXf mask = Eigen::MatrixXf::Ones(t, batch);
+  for (int b = 0; b < batch; b += 8) {
+    const int length = 1 + (b / 8) % t;
+    for (int n = 0; n < t - length; ++n) mask(n, b) = 0.0f;  // padding at the front
+  }
+  return mask;
+}
+
+void benchElbo(const Options& opt, const char* key, int enc_width, int dec_width,
+               int steps_per_round) {
+  constexpr int T = 10, K = 2, D = 1;
+  std::mt19937_64 rng(3);
+  cemrl::EncoderConfig ec;
+  ec.input_dim = kFeature;
+  ec.hidden = {enc_width, enc_width, enc_width};
+  ec.num_classes = K;
+  ec.latent_dim = D;
+  ec.context_length = T;
+  cemrl::DecoderConfig dc;
+  dc.obs_dim = kObs;
+  dc.action_dim = kAction;
+  dc.latent_dim = D;
+  dc.state_dims = kObs;
+  dc.hidden = {dec_width, dec_width};
+  cemrl::GmmEncoder<float> encoder(ec, rng);
+  cemrl::Decoder<float> decoder(dc, rng);
+  cemrl::Elbo<float> elbo(1e-2, 1e-2);  // alpha_KL = beta_KL = 1e-2 (direction tasks)
+  cemrl::nn::ParamList<float> params = encoder.params();
+  cemrl::nn::appendParams(params, decoder.params());
+  cemrl::nn::Adam<float> adam(params, 3e-4);
+
+  Eigen::MatrixXf contexts(kFeature, T * kBatch), mask, targets(kFeature, kBatch),
+      eps(K * D, kBatch);
+  cemrl::nn::fillNormal(contexts, rng);
+  cemrl::nn::fillNormal(targets, rng);
+  mask = benchMask(T, kBatch);
+  for (int b = 0; b < kBatch; ++b)
+    for (int n = 0; n < T; ++n)
+      if (mask(n, b) == 0.0f) contexts.col(b * T + n).setZero();
+
+  char title[96];
+  std::snprintf(title, sizeof(title),
+                "the ELBO step (B 256, T 10, K 2, encoder 3x%d, decoder 2x%d)", enc_width,
+                dec_width);
+  const double flops = elboFlops(title, enc_width, dec_width, kBatch, T, K, D);
+  timeStep(key, opt, steps_per_round, flops, [&] {
+    adam.zeroGrad();
+    cemrl::nn::fillNormal(eps, rng);
+    elbo.compute(encoder, decoder, contexts, mask, targets, eps, 1.0, 1.0, true);
+    adam.step();
+  });
+}
+
+void benchBelief(const Options& opt, const char* key, int t) {
+  std::mt19937_64 rng(4);
+  cemrl::EncoderConfig ec;
+  ec.input_dim = kFeature;
+  ec.hidden = {200, 200, 200};
+  ec.num_classes = 1;
+  ec.latent_dim = 1;
+  ec.context_length = t;
+  cemrl::GmmEncoder<float> encoder(ec, rng);
+  cemrl::Normalizer normalizer(kFeature);
+  Eigen::VectorXf mean(kFeature), stddev(kFeature);
+  cemrl::nn::fillNormal(mean, rng);
+  cemrl::nn::fillUniform(stddev, rng, 0.5, 2.0);
+  normalizer.set(mean, stddev);
+  cemrl::TaskInference inference(encoder, normalizer, kObs, kAction);
+  Eigen::VectorXf s(kObs), a(kAction), s_next(kObs);
+  for (int i = 0; i < t; ++i) {  // a full window
+    cemrl::nn::fillNormal(s, rng);
+    cemrl::nn::fillUniform(a, rng, -1.0, 1.0);
+    cemrl::nn::fillNormal(s_next, rng);
+    inference.observe(s, a, static_cast<float>(cemrl::nn::standardNormal(rng)), s_next);
+  }
+  timeLatency(key, opt, [&] { return inference.infer().z[0]; });
+}
+
+void benchPolicy(const Options& opt) {
+  cemrl::SacConfig config;
+  config.obs_dim = kObs;
+  config.latent_dim = kLatent;
+  config.action_dim = kAction;
+  config.hidden_sizes = {300, 300, 300};
+  config.seed = 5;
+  cemrl::Sac<float> sac(config);
+  std::mt19937_64 rng(6);
+  Eigen::MatrixXf obs_z(kObs + kLatent, 1);
+  cemrl::nn::fillNormal(obs_z, rng);
+  timeLatency("policy_act", opt, [&] { return sac.act(obs_z, true, rng)(0, 0); });
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options opt;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--rounds" && i + 1 < argc) {
+      opt.rounds = std::max(1, std::atoi(argv[++i]));
+    } else if (arg == "--calls" && i + 1 < argc) {
+      opt.calls = std::max(100, std::atoi(argv[++i]));
+    } else if (arg == "--only" && i + 1 < argc) {
+      opt.only = argv[++i];
+    } else if (arg == "--quick") {
+      opt.rounds = 3;
+      opt.calls = 2000;
+      opt.step_scale = 0.25;
+    } else {
+      std::fprintf(stderr, "usage: %s [--rounds N] [--calls N] [--quick] [--only key,...]\n",
+                   argv[0]);
+      return 2;
+    }
+  }
+  Eigen::setNbThreads(1);
+#if defined(EIGEN_VECTORIZE_AVX512)
+  const char* simd = "AVX-512";
+#elif defined(EIGEN_VECTORIZE_AVX2)
+  const char* simd = "AVX2";
+#else
+  const char* simd = "SSE or none";
+#endif
+#if defined(_OPENMP)
+  const char* openmp = "compiled with OpenMP";
+#else
+  const char* openmp = "no OpenMP";
+#endif
+  std::printf(
+      "ours: float32, 1 thread (nn::gemm is single-threaded; Eigen::nbThreads() = %d, %s), "
+      "Eigen SIMD %s\n",
+      Eigen::nbThreads(), openmp, simd);
+  std::printf("SETTING ours_simd %s\n", simd);
+  std::fflush(stdout);
+
+  if (opt.wanted("sac_update")) benchSac(opt);
+  if (opt.wanted("elbo_200")) benchElbo(opt, "elbo_200", 200, 200, 20);
+  if (opt.wanted("elbo_470")) benchElbo(opt, "elbo_470", 470, 270, 8);
+  if (opt.wanted("belief_t10")) benchBelief(opt, "belief_t10", 10);
+  if (opt.wanted("belief_t32")) benchBelief(opt, "belief_t32", 32);
+  if (opt.wanted("policy_act")) benchPolicy(opt);
+  return 0;
+}

@@ -1,0 +1,196 @@
+#!/bin/bash
+# Learning benchmarks, ours (bench/learning_bench.cpp) against PyTorch
+# (bench/pytorch_baseline.py), one after the other in this one run, printed as one table.
+#
+# Usage: bench/run_learning_bench.sh [--quick] [path/to/learning_bench]
+#   The binary defaults to $LEARNING_BENCH, else the catkin workspace's
+#   .ws/devel/lib/cemrl_ros/learning_bench. PyTorch needs the packages in
+#   scripts/bench_packages.txt (python3-torch, libopenblas0-pthread).
+#   $LEARNING_BENCH_LOGS: folder for the raw logs (default: a new temporary folder).
+#
+# Threads: ours runs on one thread (our gemm is single-threaded, Eigen threads off).
+# PyTorch runs three times: 1 torch thread with OpenBLAS held to 1 thread (the like-for-
+# like run), 1 torch thread with OpenBLAS's own 2-thread pool, and 2 torch threads with
+# OMP_WAIT_POLICY=PASSIVE. Only for the PyTorch command, OPENBLAS_CORETYPE and
+# OPENBLAS_L2_SIZE are unset (OpenBLAS then picks its AVX-512 kernels) and glibc malloc
+# gets MALLOC_MMAP_THRESHOLD_=33554432 MALLOC_TRIM_THRESHOLD_=4294967296 (docs trap 6).
+# Ours and PyTorch run 1 time their training steps twice (two passes, alternating sides);
+# each side keeps its lower pass median. About 3 minutes on the 2-core build machine.
+set -euo pipefail
+export PATH=/usr/bin:$PATH
+
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+root=$(dirname "$here")
+quick=()
+bin=""
+for arg in "$@"; do
+  case "$arg" in
+    --quick) quick=(--quick) ;;
+    -h|--help) sed -n '2,18p' "${BASH_SOURCE[0]}"; exit 0 ;;
+    *) bin=$arg ;;
+  esac
+done
+bin=${bin:-${LEARNING_BENCH:-$root/.ws/devel/lib/cemrl_ros/learning_bench}}
+python=/usr/bin/python3  # Debian's interpreter: the one on PATH may be a pyenv one without torch
+
+if [[ ! -x "$bin" ]]; then
+  echo "learning_bench not found at $bin (build it, or pass its path / set LEARNING_BENCH)" >&2
+  exit 1
+fi
+if ! "$python" -c 'import torch' 2>/dev/null; then
+  echo "$python cannot import torch; install the baseline's packages with" >&2
+  echo "  apt-get install -y \$(grep -v '^#' $root/scripts/bench_packages.txt)" >&2
+  exit 1
+fi
+if ! ls /usr/lib/x86_64-linux-gnu/openblas-pthread/libopenblasp-r*.so >/dev/null 2>&1; then
+  echo "warning: libopenblas0-pthread is missing; PyTorch then runs on the slow reference BLAS" >&2
+fi
+
+logs=${LEARNING_BENCH_LOGS:-$(mktemp -d /tmp/learning_bench.XXXXXX)}
+mkdir -p "$logs"
+torch_env=(env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE
+           MALLOC_MMAP_THRESHOLD_=33554432 MALLOC_TRIM_THRESHOLD_=4294967296)
+start=$SECONDS
+
+steps=sac_update,elbo_200,elbo_470
+echo "== machine: $(nproc) cores, load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
+echo "== Two passes; a training step's result on each side is the lower of its two pass"
+echo "   medians (the same rule for both sides), so that a burst of other load on this"
+echo "   shared machine during one side's pass weighs less. Latencies: pass 1 only."
+echo
+echo "== pass 1, ours: $bin (1 thread)"
+"$bin" "${quick[@]}" | tee "$logs/ours.log"
+
+echo
+echo "== pass 1, PyTorch run 1: torch.set_num_threads(1), OPENBLAS_NUM_THREADS=1,"
+echo "   OMP_NUM_THREADS=1"
+echo "   (set for the PyTorch commands only: OPENBLAS_CORETYPE and OPENBLAS_L2_SIZE unset,"
+echo "    MALLOC_MMAP_THRESHOLD_=33554432 MALLOC_TRIM_THRESHOLD_=4294967296)"
+"${torch_env[@]}" OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 \
+  "$python" "$here/pytorch_baseline.py" --threads 1 "${quick[@]}" | tee "$logs/torch_1.log"
+
+echo
+echo "== pass 2, ours: training steps"
+"$bin" "${quick[@]}" --only "$steps" | tee "$logs/ours_pass2.log"
+
+echo
+echo "== pass 2, PyTorch run 1 again: training steps"
+"${torch_env[@]}" OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 \
+  "$python" "$here/pytorch_baseline.py" --threads 1 "${quick[@]}" --only "$steps" |
+  tee "$logs/torch_1_pass2.log"
+
+echo
+echo "== PyTorch run 2: torch.set_num_threads(1), OpenBLAS with its own 2-thread pool"
+echo "   (same OpenBLAS and malloc settings as run 1)"
+"${torch_env[@]}" \
+  "$python" "$here/pytorch_baseline.py" --threads 1 "${quick[@]}" | tee "$logs/torch_1b.log"
+
+echo
+echo "== PyTorch run 3: torch.set_num_threads(2), OMP_WAIT_POLICY=PASSIVE, OpenBLAS 2 threads"
+echo "   (same OpenBLAS and malloc settings as run 1)"
+"${torch_env[@]}" OMP_WAIT_POLICY=PASSIVE \
+  "$python" "$here/pytorch_baseline.py" --threads 2 "${quick[@]}" | tee "$logs/torch_2.log"
+
+echo
+echo "== load average after: $(cut -d' ' -f1-3 /proc/loadavg); $((SECONDS - start)) s in all"
+echo "   raw logs in $logs"
+echo
+"$python" - "$logs" <<'EOF'
+import sys
+
+logs = sys.argv[1]
+RUNS = [("ours", "ours.log"), ("ours", "ours_pass2.log"), ("t1", "torch_1.log"),
+        ("t1", "torch_1_pass2.log"), ("t1b", "torch_1b.log"), ("t2", "torch_2.log")]
+LABELS = {"t1": "1 thr", "t1b": "1 thr+BLAS2", "t2": "2 thr"}
+results, simd = {}, "AVX-512"
+for run, name in RUNS:
+    results.setdefault(run, {})
+    with open(f"{logs}/{name}") as f:
+        for line in f:
+            parts = line.split()
+            if parts[:2] == ["SETTING", "ours_simd"]:
+                simd = parts[2]
+            if parts and parts[0] == "RESULT":
+                key, values = parts[1], [float(x) for x in parts[3:]]
+                old = results[run].get(key)
+                # Two passes of a training step: keep the pass with the lower median.
+                if old is None or (parts[2] == "step" and values[0] < old[1][0]):
+                    results[run][key] = (parts[2], values)
+# Measured FMA peak of one core of this machine (docs/platform.md) for the ISA ours uses.
+peak = {"AVX-512": 228.0, "AVX2": 114.0}.get(simd, 114.0)
+
+STEPS = [("sac_update", "SAC update (B 256, 3x300)"),
+         ("elbo_200", "ELBO step (enc 3x200, dec 2x200)"),
+         ("elbo_470", "ELBO step (enc 3x470, dec 2x270)")]
+TICKS = [("belief_t10", "belief tick T=10 (3x200)"), ("belief_t32", "belief tick T=32 (3x200)"),
+         ("policy_act", "policy act, batch 1")]
+
+
+def best_torch(key, index):
+    runs = [(results[r][key][1][index], r) for r in ("t1", "t1b", "t2") if key in results[r]]
+    return min(runs) if runs else (float("nan"), "-")
+
+
+header = ("computation", "ours", "PyTorch 1 thr", "ratio", "PyTorch best (run)", "ratio",
+          "GFLOP/s ours", "% of peak")
+rows = []
+for key, label in STEPS:
+    ours = results["ours"][key][1]
+    torch1 = results["t1"][key][1]
+    best, run = best_torch(key, 0)
+    gflops = ours[3] / (ours[0] * 1e6)
+    rows.append((label + " [ms]", f"{ours[0]:.2f}", f"{torch1[0]:.2f}",
+                 f"{torch1[0] / ours[0]:.2f}",
+                 f"{best:.2f} ({LABELS[run]})", f"{best / ours[0]:.2f}", f"{gflops:.1f}",
+                 f"{100 * gflops / peak:.0f} %"))
+for key, label in TICKS:
+    for index, stat in ((0, "p50"), (1, "p99")):
+        ours = results["ours"][key][1][index]
+        torch1 = results["t1"][key][1][index]
+        best, run = best_torch(key, index)
+        rows.append((f"{label} {stat} [us]", f"{ours:.1f}", f"{torch1:.1f}",
+                     f"{torch1 / ours:.2f}",
+                     f"{best:.1f} ({LABELS[run]})", f"{best / ours:.2f}", "-", "-"))
+widths = [max(len(r[i]) for r in rows + [header]) for i in range(len(header))]
+
+
+def show(row):
+    print(" | ".join(c.ljust(w) if i == 0 else c.rjust(w) for i, (c, w) in
+                     enumerate(zip(row, widths))))
+
+
+show(header)
+print("-+-".join("-" * w for w in widths))
+for row in rows:
+    show(row)
+print(f"\nWall-clock medians; ratio = PyTorch / ours (> 1: ours faster). GFLOP/s from the "
+      f"analytic matrix-product FLOPs printed above; % of one core's measured {simd} FMA peak "
+      f"({peak:.0f} GFLOP/s; both cores: 449). Latency p99s include preemption by other "
+      f"processes whenever the load average (printed above) exceeds the core count.")
+
+print("\nProcess CPU time per training step [ms] (all threads; less sensitive to other load),"
+      "\nwith GFLOP/s per CPU second for ours and PyTorch 1 thr:")
+for key, label in STEPS:
+    ours_cpu = results["ours"][key][1][2]
+    flops = results["ours"][key][1][3]
+    cells = [f"ours {ours_cpu:.2f} ({flops / (ours_cpu * 1e6):.0f} GFLOP/s)"]
+    for r in ("t1", "t1b", "t2"):
+        if key in results[r]:
+            cpu = results[r][key][1][2]
+            extra = f" ({flops / (cpu * 1e6):.0f} GFLOP/s)" if r == "t1" else ""
+            cells.append(f"PyTorch {LABELS[r]} {cpu:.2f}{extra}")
+    print(f"  {label:<34} " + ", ".join(cells))
+    print(f"  {'':<34} CPU-time ratio PyTorch 1 thr / ours: "
+          f"{results['t1'][key][1][2] / ours_cpu:.2f}")
+
+print("\nTargets:")
+for key, label in STEPS:
+    ratio = results["t1"][key][1][0] / results["ours"][key][1][0]
+    best, run = best_torch(key, 0)
+    print(f"  {label}: ours >= 2x faster than PyTorch: 1 thr {ratio:.2f}x, best run "
+          f"{best / results['ours'][key][1][0]:.2f}x -> "
+          f"{'met' if min(ratio, best / results['ours'][key][1][0]) >= 2.0 else 'NOT met'}")
+for key, limit in (("belief_t10", 100.0), ("belief_t32", 100.0), ("policy_act", 30.0)):
+    p99 = results["ours"][key][1][1]
+    print(f"  {key} p99 {p99:.1f} us <= {limit:.0f} us: {'met' if p99 <= limit else 'NOT met'}")
+EOF

@@ -1,0 +1,35 @@
+#pragma once
+
+#include <Eigen/Core>
+
+namespace cemrl {
+
+// The last T transitions of the running episode, as the encoder reads them at act
+// time: the same layout as ReplayBuffer::gatherContexts for one window (oldest first,
+// the most recent in the last column, padding at the front).
+class ContextWindow {
+ public:
+  ContextWindow(int context_length, int obs_dim, int action_dim);
+
+  // Episode start: the window empties.
+  void clear();
+  // Throws std::invalid_argument on wrong sizes or non-finite values; the window is
+  // left as it was then.
+  void push(const Eigen::Ref<const Eigen::VectorXf>& state,
+            const Eigen::Ref<const Eigen::VectorXf>& action, float reward,
+            const Eigen::Ref<const Eigen::VectorXf>& next_state);
+
+  int length() const { return count_; }
+  int capacity() const { return T_; }
+  int featureDim() const { return 2 * obs_dim_ + action_dim_ + 1; }
+  // featureDim x T raw features and the T x 1 mask.
+  const Eigen::MatrixXf& features() const { return features_; }
+  const Eigen::MatrixXf& mask() const { return mask_; }
+
+ private:
+  int T_, obs_dim_, action_dim_;
+  int count_ = 0;
+  Eigen::MatrixXf features_, mask_;
+};
+
+}  // namespace cemrl

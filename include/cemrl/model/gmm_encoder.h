@@ -1,0 +1,88 @@
+#pragma once
+
+#include <random>
+#include <vector>
+
+#include "cemrl/nn/gaussian_fusion.h"
+#include "cemrl/nn/linear.h"
+#include "cemrl/nn/mlp.h"
+#include "cemrl/nn/softmax.h"
+#include "cemrl/nn/softplus.h"
+#include "cemrl/nn/softplus_variance.h"
+
+namespace cemrl {
+
+struct EncoderConfig {
+  int input_dim = 47;                    // [s, a, r, s'] of one context transition
+  std::vector<int> hidden = {200, 200, 200};
+  int num_classes = 1;                   // K base tasks
+  int latent_dim = 1;                    // D
+  int context_length = 10;               // T
+  bool learned_prior = false;            // false: p(z|k) = N(k, prior_std^2)
+  double prior_std = 0.5;
+  double variance_floor = 1e-7;
+};
+
+// The Gaussian-mixture task encoder (cemrl.md section 2). Every context transition n
+// goes through one shared MLP whose output holds the class logits (K), the means (K*D)
+// and the variance pre-activations (K*D); the N <= T real transitions of a window are
+// fused: class probabilities averaged, per class and latent dim a product of Gaussian
+// factors. A window without any transition (episode start) gives the prior: uniform
+// classes and p(z|k).
+//
+// Batches: contexts are input_dim x (T*B) with column b*T + n = entry n of window b, the
+// mask T x B is 1 for real entries. Outputs: classProbs K x B, means and variances
+// (K*D) x B with row k*D + d.
+template <typename Scalar>
+class GmmEncoder {
+ public:
+  using Mat = nn::Matrix<Scalar>;
+
+  GmmEncoder(const EncoderConfig& config, std::mt19937_64& rng);
+
+  void forward(const nn::ConstRef<Scalar>& contexts, const nn::ConstRef<Scalar>& mask);
+  // Gradients of a loss w.r.t. the three outputs; accumulates parameter gradients.
+  // Windows without transitions get no gradient.
+  void backward(const nn::ConstRef<Scalar>& d_class_probs, const nn::ConstRef<Scalar>& d_means,
+                const nn::ConstRef<Scalar>& d_variances);
+  void zeroGrad();
+
+  const Mat& classProbs() const { return q_; }
+  const Mat& means() const { return mu_; }
+  const Mat& variances() const { return var_; }
+  // Index of the most likely class of window b.
+  int mostLikelyClass(Eigen::Index b) const;
+
+  // Prior p(z | k) as (K*D) x 1 columns; gradients land in the learned prior's layer.
+  const Mat& priorMean() const { return prior_mean_; }
+  const Mat& priorStd() const { return prior_std_; }
+  void backwardPrior(const nn::ConstRef<Scalar>& d_prior_mean,
+                     const nn::ConstRef<Scalar>& d_prior_std);
+
+  // Network parameters (the shared MLP), then the learned prior's if any.
+  nn::ParamList<Scalar> params();
+  const EncoderConfig& config() const { return config_; }
+
+ private:
+  void computePrior();
+
+  EncoderConfig config_;
+  int K_, D_, T_;
+  nn::Mlp<Scalar> mlp_;
+  nn::Softmax<Scalar> softmax_;
+  nn::SoftplusVariance<Scalar> variance_head_;
+  nn::GaussianFusion<Scalar> fusion_;
+  // Learned prior: Linear on one-hot(k) -> [mean (D), softplus^-1 std (D)].
+  nn::Linear<Scalar> prior_layer_;
+  nn::Softplus<Scalar> prior_softplus_;
+  Mat one_hot_;
+  Mat prior_mean_, prior_std_;
+
+  Mat mask_;
+  Eigen::Matrix<Scalar, 1, Eigen::Dynamic> count_;  // N_b
+  Mat factor_means_, factor_vars_;  // fusion inputs, padding neutralised
+  Mat q_, mu_, var_;
+  Mat d_p_, d_factor_vars_, d_out_;
+};
+
+}  // namespace cemrl

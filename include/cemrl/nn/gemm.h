@@ -1,0 +1,19 @@
+#pragma once
+
+#include "cemrl/nn/types.h"
+
+namespace cemrl::nn {
+
+// c = op(a) * op(b) (or c += ... with accumulate), op = transpose where asked; c must
+// already have the result's shape. Why not plain Eigen: for products too large for its
+// 128 KiB stack limit, Eigen mallocs and frees its packing buffers on every call
+// (about every product of a 300-wide layer at batch 256). This routes those products
+// to Eigen's own kernel with packing buffers kept per thread, grown only when a bigger
+// product comes, so a training step at constant shapes does not touch the heap.
+// Small products and matrix-vector products go through Eigen as usual (no heap there).
+// Runs single-threaded (no OpenMP split of the product).
+template <typename Scalar>
+void gemm(Matrix<Scalar>& c, const ConstRef<Scalar>& a, bool transpose_a,
+          const ConstRef<Scalar>& b, bool transpose_b, bool accumulate);
+
+}  // namespace cemrl::nn

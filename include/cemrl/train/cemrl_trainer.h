@@ -1,0 +1,87 @@
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <random>
+#include <string>
+
+#include "cemrl/data/replay_buffer.h"
+#include "cemrl/env/environment.h"
+#include "cemrl/model/cemrl_model.h"
+#include "cemrl/train/cemrl_config.h"
+#include "cemrl/train/evaluator.h"
+#include "cemrl/train/reconstruction_trainer.h"
+#include "cemrl/train/relabeler.h"
+
+namespace cemrl {
+
+// What one epoch did, one row of progress.csv.
+struct EpochLog {
+  int epoch = 0;
+  uint64_t env_steps = 0;
+  double wall_time = 0.0;        // s since the run started (resumed runs continue it)
+  double collect_return = 0.0;   // mean return of this epoch's collection episodes
+  EvalStats eval_switch, eval_fixed;  // with and without task changes inside episodes
+  bool evaluated = false;
+  ReconstructionStats reconstruction;
+  SacLosses sac;
+  double epoch_seconds = 0.0;
+};
+
+// The CEMRL epoch loop (cemrl.md section 5): collect with the stochastic policy and
+// online z, refit the normaliser, train encoder and decoder, relabel the buffer, SAC
+// updates, evaluate. Everything random derives from config.train.seed, so a run is a
+// function of its config (and, when resumed, of the checkpoint it resumed from).
+//
+// Output directory: checkpoint.ckpt (everything needed to resume), model.ckpt (weights
+// only, what the nodes and cemrl_eval load), buffer.snapshot (the replay buffer, when
+// train.snapshot_buffer), progress.csv (one row per epoch), config.yaml.
+class CemrlTrainer {
+ public:
+  CemrlTrainer(const CemrlConfig& config, std::string out_dir);
+
+  // Continues from out_dir's checkpoint and buffer snapshot. Throws std::runtime_error
+  // when they are missing, corrupted, or belong to another config.
+  void resume();
+  // Epochs until config.train.epochs; on_epoch after each one (progress display).
+  void run(const std::function<void(const EpochLog&)>& on_epoch = nullptr);
+  // One epoch: collect config.train.collect_episodes episodes, then update().
+  EpochLog runEpoch();
+  // The learning part of an epoch on whatever the buffer holds (refit the normaliser,
+  // encoder/decoder, relabel, SAC), then evaluation and checkpoint by the schedule.
+  // This is what the trainer node runs on transitions that arrive from outside.
+  // collect_return/collect_seconds describe the collection before it, for the log.
+  EpochLog update(double collect_return = 0.0, double collect_seconds = 0.0);
+  // A transition from outside (a live topic, a bag). `episode` must be unique across
+  // all sources; diverged transitions should not be added. Throws on bad sizes/values.
+  void addTransition(uint64_t episode, int step, const Eigen::VectorXf& state,
+                     const Eigen::VectorXf& action, float reward, const Eigen::VectorXf& next_state,
+                     bool done, float task_param);
+  void saveCheckpoint();
+  std::string modelPath() const;
+
+  CemrlModel& model() { return *model_; }
+  ReplayBuffer& buffer() { return *buffer_; }
+  int epoch() const { return model_->epoch; }
+  const std::string& outDir() const { return out_dir_; }
+
+ private:
+  double collect(int episodes, int steps);
+  SacLosses trainSac(int steps);
+  void appendCsv(const EpochLog& log);
+
+  CemrlConfig config_;
+  std::string out_dir_;
+  std::unique_ptr<CemrlModel> model_;
+  std::unique_ptr<ReplayBuffer> buffer_;
+  std::unique_ptr<Environment> env_;
+  std::unique_ptr<ReconstructionTrainer> reconstruction_;
+  Relabeler relabeler_;
+  std::mt19937_64 rng_;
+  uint64_t episodes_collected_ = 0;
+  double wall_offset_ = 0.0;  // wall time of the run before this process
+  SacBatch<float> batch_;
+  std::vector<int> slots_;
+};
+
+}  // namespace cemrl

@@ -1,0 +1,23 @@
+#pragma once
+
+#include "cemrl/data/normalizer.h"
+#include "cemrl/data/replay_buffer.h"
+#include "cemrl/model/gmm_encoder.h"
+
+namespace cemrl {
+
+// Recomputes the task code z of every stored transition with the current encoder: the
+// mean of the most likely class given the transition's own T-step context, exactly what
+// the policy sees when it acts in that state.
+class Relabeler {
+ public:
+  explicit Relabeler(int batch_size = 1024) : batch_size_(batch_size) {}
+  void relabel(ReplayBuffer& buffer, GmmEncoder<float>& encoder, const Normalizer& normalizer);
+
+ private:
+  int batch_size_;
+  std::vector<int> slots_;
+  Eigen::MatrixXf contexts_, mask_;
+};
+
+}  // namespace cemrl

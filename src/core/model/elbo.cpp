@@ -1,0 +1,101 @@
+#include "cemrl/model/elbo.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace cemrl {
+
+template <typename Scalar>
+ElboTerms Elbo<Scalar>::compute(GmmEncoder<Scalar>& encoder, Decoder<Scalar>& decoder,
+                                const nn::ConstRef<Scalar>& contexts,
+                                const nn::ConstRef<Scalar>& mask,
+                                const nn::ConstRef<Scalar>& targets,
+                                const nn::ConstRef<Scalar>& eps, double w_state,
+                                double w_reward, bool with_gradients) {
+  const DecoderConfig& dc = decoder.config();
+  const int O = dc.obs_dim, A = dc.action_dim, D = dc.latent_dim, S = dc.state_dims;
+  const int K = encoder.config().num_classes;
+  const Eigen::Index B = mask.cols();
+  if (targets.rows() != 2 * O + A + 1 || targets.cols() != B || eps.rows() != K * D ||
+      eps.cols() != B || encoder.config().latent_dim != D) {
+    throw std::invalid_argument("Elbo::compute: targets/eps do not fit the models");
+  }
+
+  encoder.forward(contexts, mask);
+  const Mat& q = encoder.classProbs();
+  const Mat& z = sample_.forward(encoder.means(), encoder.variances(), eps);
+
+  // Every target is decoded once per class: column k*B + b.
+  s_rep_.resize(O, K * B);
+  a_rep_.resize(A, K * B);
+  z_rep_.resize(D, K * B);
+  state_target_.resize(S, K * B);
+  reward_target_.resize(1, K * B);
+  for (int k = 0; k < K; ++k) {
+    s_rep_.middleCols(k * B, B) = targets.topRows(O);
+    a_rep_.middleCols(k * B, B) = targets.middleRows(O, A);
+    z_rep_.middleCols(k * B, B) = z.middleRows(k * D, D);
+    state_target_.middleCols(k * B, B) = targets.middleRows(O + A + 1, S);
+    reward_target_.middleCols(k * B, B) = targets.middleRows(O + A, 1);
+  }
+  decoder.forward(s_rep_, a_rep_, z_rep_);
+  d_state_ = decoder.statePrediction() - state_target_;
+  d_reward_ = decoder.rewardPrediction() - reward_target_;
+
+  l_state_.resize(K, B);
+  l_reward_.resize(K, B);
+  kl_z_per_class_.resize(K, B);
+  const Mat& kl = kl_z_.forward(encoder.means(), encoder.variances(), encoder.priorMean(),
+                                encoder.priorStd());
+  for (int k = 0; k < K; ++k) {
+    l_state_.row(k) = Scalar(0.5) * d_state_.middleCols(k * B, B).colwise().squaredNorm();
+    l_reward_.row(k) = Scalar(0.5) * d_reward_.middleCols(k * B, B).array().square().matrix();
+    kl_z_per_class_.row(k) = kl.middleRows(k * D, D).colwise().sum();
+  }
+  const auto& kl_y = kl_y_.forward(q);
+
+  ElboTerms terms;
+  const Scalar ws = Scalar(w_state), wr = Scalar(w_reward), ak = Scalar(alpha_kl_),
+               bk = Scalar(beta_kl_);
+  const Mat per_class = ws * l_state_ + wr * l_reward_ + ak * kl_z_per_class_;
+  const double inv_b = 1.0 / static_cast<double>(B);
+  terms.loss = ((q.cwiseProduct(per_class).colwise().sum().array() + bk * kl_y.array()).sum()) * inv_b;
+  terms.state_loss = q.cwiseProduct(l_state_).sum() * inv_b;
+  terms.reward_loss = q.cwiseProduct(l_reward_).sum() * inv_b;
+  terms.kl_z = q.cwiseProduct(kl_z_per_class_).sum() * inv_b;
+  terms.kl_y = kl_y.sum() * inv_b;
+  if (!with_gradients) return terms;
+
+  const Scalar scale = Scalar(inv_b);
+  // Decoder: d/d prediction of column (k, b) = w q_kb / B * residual.
+  for (int k = 0; k < K; ++k) {
+    for (Eigen::Index b = 0; b < B; ++b) {
+      const Scalar w = q(k, b) * scale;
+      d_state_.col(k * B + b) *= ws * w;
+      d_reward_.col(k * B + b) *= wr * w;
+    }
+  }
+  const Mat& d_z_rep = decoder.backward(d_state_, d_reward_);
+  d_z_.resize(K * D, B);
+  for (int k = 0; k < K; ++k) d_z_.middleRows(k * D, D) = d_z_rep.middleCols(k * B, B);
+  sample_.backward(d_z_);
+
+  d_kl_.resize(K * D, B);
+  for (int k = 0; k < K; ++k) {
+    d_kl_.middleRows(k * D, D) = (ak * scale * q.row(k)).replicate(D, 1);
+  }
+  kl_z_.backward(d_kl_);
+
+  d_q_ = per_class * scale;
+  d_q_ += kl_y_.backward(nn::RowVector<Scalar>::Constant(B, bk * scale));
+  d_mu_ = sample_.meanGrad() + kl_z_.meanGrad();
+  d_var_ = sample_.varianceGrad() + kl_z_.varianceGrad();
+  encoder.backward(d_q_, d_mu_, d_var_);
+  encoder.backwardPrior(kl_z_.priorMeanGrad(), kl_z_.priorStdGrad());
+  return terms;
+}
+
+template class Elbo<float>;
+template class Elbo<double>;
+
+}  // namespace cemrl

@@ -1,0 +1,186 @@
+#include "cemrl/model/gmm_encoder.h"
+
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace cemrl {
+
+namespace {
+std::vector<nn::Index> encoderWidths(const EncoderConfig& c) {
+  std::vector<nn::Index> widths = {c.input_dim};
+  for (int h : c.hidden) widths.push_back(h);
+  widths.push_back(c.num_classes + 2 * c.num_classes * c.latent_dim);
+  return widths;
+}
+}  // namespace
+
+template <typename Scalar>
+GmmEncoder<Scalar>::GmmEncoder(const EncoderConfig& config, std::mt19937_64& rng)
+    : config_(config),
+      K_(config.num_classes),
+      D_(config.latent_dim),
+      T_(config.context_length),
+      mlp_(encoderWidths(config), rng),
+      variance_head_(Scalar(config.variance_floor)),
+      fusion_(config.context_length),
+      prior_layer_(config.num_classes, 2 * config.latent_dim) {
+  if (K_ < 1 || D_ < 1 || T_ < 1 || config.input_dim < 1 || !(config.prior_std > 0)) {
+    throw std::invalid_argument("GmmEncoder: classes, latent dim, context length and input "
+                                "dim must be >= 1 and prior_std > 0");
+  }
+  one_hot_ = Mat::Identity(K_, K_);
+  // The learned prior starts where the fixed one is: mean k, std prior_std.
+  prior_layer_.weight().setZero();
+  const double s = config.prior_std;
+  const Scalar inv_softplus_std = Scalar(std::log(std::expm1(s)));
+  for (int k = 0; k < K_; ++k) {
+    for (int d = 0; d < D_; ++d) {
+      prior_layer_.weight()(d, k) = Scalar(k);
+      prior_layer_.weight()(D_ + d, k) = inv_softplus_std;
+    }
+  }
+  prior_layer_.bias().setZero();
+  computePrior();
+}
+
+template <typename Scalar>
+void GmmEncoder<Scalar>::computePrior() {
+  const Mat& out = prior_layer_.forward(one_hot_);  // 2D x K
+  const Mat& std_out = prior_softplus_.forward(out.bottomRows(D_));
+  prior_mean_.resize(K_ * D_, 1);
+  prior_std_.resize(K_ * D_, 1);
+  for (int k = 0; k < K_; ++k) {
+    for (int d = 0; d < D_; ++d) {
+      prior_mean_(k * D_ + d, 0) = out(d, k);
+      prior_std_(k * D_ + d, 0) = config_.learned_prior ? std_out(d, k) : Scalar(config_.prior_std);
+      if (!config_.learned_prior) prior_mean_(k * D_ + d, 0) = Scalar(k);
+    }
+  }
+}
+
+template <typename Scalar>
+void GmmEncoder<Scalar>::forward(const nn::ConstRef<Scalar>& contexts,
+                                 const nn::ConstRef<Scalar>& mask) {
+  if (contexts.rows() != config_.input_dim || mask.rows() != T_ ||
+      contexts.cols() != mask.cols() * T_) {
+    throw std::invalid_argument(
+        "GmmEncoder::forward: contexts " + std::to_string(contexts.rows()) + "x" +
+        std::to_string(contexts.cols()) + " and mask " + std::to_string(mask.rows()) + "x" +
+        std::to_string(mask.cols()) + " do not fit input_dim " +
+        std::to_string(config_.input_dim) + " and T " + std::to_string(T_));
+  }
+  const Eigen::Index B = mask.cols();
+  const int KD = K_ * D_;
+  if (config_.learned_prior) computePrior();  // its parameters move with every step
+  mask_ = mask;
+  count_ = mask.colwise().sum();
+
+  const Mat& out = mlp_.forward(contexts);
+  const Mat& p = softmax_.forward(out.topRows(K_));
+  const Mat& v = variance_head_.forward(out.bottomRows(KD));
+
+  // Padded factors get infinite variance: zero precision, no pull on the product.
+  factor_means_ = out.middleRows(K_, KD);
+  factor_vars_ = v;
+  const Scalar inf = std::numeric_limits<Scalar>::infinity();
+  for (Eigen::Index b = 0; b < B; ++b) {
+    for (int n = 0; n < T_; ++n) {
+      const Eigen::Index c = b * T_ + n;
+      if (mask(n, b) != Scalar(0)) continue;
+      factor_means_.col(c).setZero();
+      // An empty window would fuse to 0 * inf; give it one neutral factor instead and
+      // overwrite its result with the prior below.
+      factor_vars_.col(c).setConstant(count_(b) > 0 ? inf : Scalar(1));
+    }
+  }
+  fusion_.forward(factor_means_, factor_vars_);
+  mu_ = fusion_.mean();
+  var_ = fusion_.variance();
+
+  q_.resize(K_, B);
+  for (Eigen::Index b = 0; b < B; ++b) {
+    if (count_(b) > 0) {
+      q_.col(b).setZero();
+      for (int n = 0; n < T_; ++n) {
+        if (mask(n, b) != Scalar(0)) q_.col(b) += p.col(b * T_ + n);
+      }
+      q_.col(b) /= count_(b);
+    } else {
+      q_.col(b).setConstant(Scalar(1) / K_);
+      mu_.col(b) = prior_mean_.col(0);
+      var_.col(b) = prior_std_.col(0).array().square().matrix();
+    }
+  }
+}
+
+template <typename Scalar>
+void GmmEncoder<Scalar>::backward(const nn::ConstRef<Scalar>& d_class_probs,
+                                  const nn::ConstRef<Scalar>& d_means,
+                                  const nn::ConstRef<Scalar>& d_variances) {
+  const Eigen::Index B = mask_.cols();
+  const int KD = K_ * D_;
+  fusion_.backward(d_means, d_variances);
+
+  d_p_.resize(K_, B * T_);
+  d_factor_vars_ = fusion_.factorVarianceGrad();
+  d_out_.resize(K_ + 2 * KD, B * T_);
+  d_out_.middleRows(K_, KD) = fusion_.factorMeanGrad();
+  for (Eigen::Index b = 0; b < B; ++b) {
+    for (int n = 0; n < T_; ++n) {
+      const Eigen::Index c = b * T_ + n;
+      const bool real = count_(b) > 0 && mask_(n, b) != Scalar(0);
+      if (real) {
+        d_p_.col(c) = d_class_probs.col(b) / count_(b);
+      } else {
+        d_p_.col(c).setZero();
+        d_out_.middleRows(K_, KD).col(c).setZero();
+        d_factor_vars_.col(c).setZero();
+      }
+    }
+  }
+  d_out_.topRows(K_) = softmax_.backward(d_p_);
+  d_out_.bottomRows(KD) = variance_head_.backward(d_factor_vars_);
+  mlp_.backward(d_out_, false);
+}
+
+template <typename Scalar>
+void GmmEncoder<Scalar>::backwardPrior(const nn::ConstRef<Scalar>& d_prior_mean,
+                                       const nn::ConstRef<Scalar>& d_prior_std) {
+  if (!config_.learned_prior) return;
+  Mat d_out = Mat::Zero(2 * D_, K_);
+  Mat d_std(D_, K_);
+  for (int k = 0; k < K_; ++k) {
+    for (int d = 0; d < D_; ++d) {
+      d_out(d, k) = d_prior_mean(k * D_ + d, 0);
+      d_std(d, k) = d_prior_std(k * D_ + d, 0);
+    }
+  }
+  d_out.bottomRows(D_) = prior_softplus_.backward(d_std);
+  prior_layer_.backward(d_out, false);
+}
+
+template <typename Scalar>
+void GmmEncoder<Scalar>::zeroGrad() {
+  mlp_.zeroGrad();
+  prior_layer_.zeroGrad();
+}
+
+template <typename Scalar>
+int GmmEncoder<Scalar>::mostLikelyClass(Eigen::Index b) const {
+  Eigen::Index k = 0;
+  q_.col(b).maxCoeff(&k);
+  return static_cast<int>(k);
+}
+
+template <typename Scalar>
+nn::ParamList<Scalar> GmmEncoder<Scalar>::params() {
+  nn::ParamList<Scalar> list = mlp_.params();
+  if (config_.learned_prior) nn::appendParams(list, prior_layer_.params());
+  return list;
+}
+
+template class GmmEncoder<float>;
+template class GmmEncoder<double>;
+
+}  // namespace cemrl

@@ -1,0 +1,82 @@
+#include "cemrl/nn/gemm.h"
+
+#include "cemrl/nn/shape_check.h"
+
+namespace cemrl::nn {
+namespace {
+
+// Packing buffers shared by all products of one thread.
+template <typename Scalar>
+Scalar* scratch(int which, Index size) {
+  thread_local Vector<Scalar> buffers[2];
+  Vector<Scalar>& v = buffers[which];
+  if (v.size() < size) v.resize(size);
+  return v.data();
+}
+
+// Eigen's blocking sizes (the same heuristic its own products use) over our buffers.
+template <typename Scalar>
+class ScratchBlocking : public Eigen::internal::level3_blocking<Scalar, Scalar> {
+ public:
+  ScratchBlocking(Index m, Index n, Index k) {
+    this->m_mc = m;
+    this->m_nc = n;
+    this->m_kc = k;
+    Eigen::internal::computeProductBlockingSizes<Scalar, Scalar, 1>(this->m_kc, this->m_mc,
+                                                                   this->m_nc, Index(1));
+    this->m_blockA = scratch<Scalar>(0, this->m_mc * this->m_kc);
+    this->m_blockB = scratch<Scalar>(1, this->m_kc * this->m_nc);
+  }
+};
+
+template <typename Scalar, int OrderA, int OrderB>
+void kernel(Matrix<Scalar>& c, const ConstRef<Scalar>& a, const ConstRef<Scalar>& b, Index k) {
+  ScratchBlocking<Scalar> blocking(c.rows(), c.cols(), k);
+  Eigen::internal::general_matrix_matrix_product<Index, Scalar, OrderA, false, Scalar, OrderB,
+                                                 false, Eigen::ColMajor, 1>::
+      run(c.rows(), c.cols(), k, a.data(), a.outerStride(), b.data(), b.outerStride(), c.data(),
+          1, c.outerStride(), Scalar(1), blocking);
+}
+
+template <typename Scalar, typename A, typename B>
+void eigenProduct(Matrix<Scalar>& c, const A& a, const B& b, bool accumulate) {
+  if (accumulate) c.noalias() += a * b;
+  else c.noalias() = a * b;
+}
+
+}  // namespace
+
+template <typename Scalar>
+void gemm(Matrix<Scalar>& c, const ConstRef<Scalar>& a, bool transpose_a,
+          const ConstRef<Scalar>& b, bool transpose_b, bool accumulate) {
+  const Index m = transpose_a ? a.cols() : a.rows();
+  const Index k = transpose_a ? a.rows() : a.cols();
+  const Index kb = transpose_b ? b.cols() : b.rows();
+  const Index n = transpose_b ? b.rows() : b.cols();
+  if (k != kb || c.rows() != m || c.cols() != n)
+    throwShape("gemm", "cannot multiply " + shapeString(m, k) + " by " + shapeString(kb, n) +
+                           " into " + shapeString(c.rows(), c.cols()));
+  // Eigen's own choice of the coefficient-wise or matrix-vector path (no heap use);
+  // 20 is EIGEN_GEMM_TO_COEFFBASED_THRESHOLD.
+  if (m == 1 || n == 1 || m + n + k < 20 || k == 0) {
+    if (!transpose_a && !transpose_b) eigenProduct(c, a, b, accumulate);
+    else if (transpose_a && !transpose_b) eigenProduct(c, a.transpose(), b, accumulate);
+    else if (!transpose_a) eigenProduct(c, a, b.transpose(), accumulate);
+    else eigenProduct(c, a.transpose(), b.transpose(), accumulate);
+    return;
+  }
+  if (!accumulate) c.setZero();
+  // A transposed column-major matrix is the same memory read as row-major.
+  constexpr int kCol = Eigen::ColMajor, kRow = Eigen::RowMajor;
+  if (!transpose_a && !transpose_b) kernel<Scalar, kCol, kCol>(c, a, b, k);
+  else if (transpose_a && !transpose_b) kernel<Scalar, kRow, kCol>(c, a, b, k);
+  else if (!transpose_a) kernel<Scalar, kCol, kRow>(c, a, b, k);
+  else kernel<Scalar, kRow, kRow>(c, a, b, k);
+}
+
+template void gemm<float>(Matrix<float>&, const ConstRef<float>&, bool, const ConstRef<float>&,
+                          bool, bool);
+template void gemm<double>(Matrix<double>&, const ConstRef<double>&, bool,
+                           const ConstRef<double>&, bool, bool);
+
+}  // namespace cemrl::nn

@@ -1,0 +1,71 @@
+#include "cemrl/nn/mlp.h"
+
+#include <cmath>
+#include <string>
+
+#include "cemrl/nn/shape_check.h"
+
+namespace cemrl::nn {
+
+template <typename Scalar>
+Mlp<Scalar>::Mlp(const std::vector<Index>& widths, std::mt19937_64& rng) : widths_(widths) {
+  if (widths.size() < 2) throwShape("Mlp", "needs at least {in, out} widths, got " +
+                                               std::to_string(widths.size()));
+  const std::size_t n = widths.size() - 1;
+  linears_.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    linears_.emplace_back(widths[i], widths[i + 1]);  // throws on non-positive widths
+    Linear<Scalar>& l = linears_.back();
+    if (i + 1 < n) {
+      l.initWeightsUniform(rng, Scalar(1.0 / std::sqrt(static_cast<double>(widths[i]))));
+      l.initBiasConstant(Scalar(kHiddenBiasInit));
+    } else {
+      l.initWeightsUniform(rng, Scalar(kLastLayerInit));
+      l.initBiasUniform(rng, Scalar(kLastLayerInit));
+    }
+  }
+  relus_.resize(n - 1);
+}
+
+template <typename Scalar>
+const typename Mlp<Scalar>::Mat& Mlp<Scalar>::forward(const ConstRef<Scalar>& x) {
+  if (x.rows() != inFeatures())
+    requireShape("Mlp", "input", x.rows(), x.cols(), inFeatures(), -1);
+  const Mat* h = &linears_[0].forward(x);
+  for (std::size_t i = 0; i < relus_.size(); ++i) {
+    h = &relus_[i].forward(*h);
+    h = &linears_[i + 1].forward(*h);
+  }
+  return *h;
+}
+
+template <typename Scalar>
+const typename Mlp<Scalar>::Mat& Mlp<Scalar>::backward(const ConstRef<Scalar>& dy,
+                                                       bool input_grad) {
+  if (dy.rows() != outFeatures() || dy.cols() != output().cols())
+    requireShape("Mlp", "output gradient", dy.rows(), dy.cols(), outFeatures(), output().cols());
+  if (relus_.empty()) return linears_[0].backward(dy, input_grad);
+  const Mat* g = &linears_.back().backward(dy);
+  for (std::size_t i = relus_.size(); i-- > 0;) {
+    g = &relus_[i].backward(*g);
+    g = &linears_[i].backward(*g, i > 0 || input_grad);
+  }
+  return *g;
+}
+
+template <typename Scalar>
+void Mlp<Scalar>::zeroGrad() {
+  for (auto& l : linears_) l.zeroGrad();
+}
+
+template <typename Scalar>
+ParamList<Scalar> Mlp<Scalar>::params() {
+  ParamList<Scalar> all;
+  for (auto& l : linears_) appendParams(all, l.params());
+  return all;
+}
+
+template class Mlp<float>;
+template class Mlp<double>;
+
+}  // namespace cemrl::nn

@@ -1,0 +1,143 @@
+#include "cemrl/train/cemrl_config.h"
+
+#include <sstream>
+#include <stdexcept>
+
+#include "cemrl/env/environment.h"
+#include "cemrl/io/config_reader.h"
+
+namespace cemrl {
+
+namespace {
+
+std::vector<int> widths(ConfigReader& r, const std::string& key, const std::vector<int>& fallback) {
+  std::vector<int> w = r.get(key, fallback);
+  for (int v : w) {
+    if (v < 1) throw std::invalid_argument("config: " + key + " widths must be >= 1");
+  }
+  return w;
+}
+
+void require(bool ok, const std::string& what) {
+  if (!ok) throw std::invalid_argument("config: " + what);
+}
+
+}  // namespace
+
+CemrlConfig CemrlConfig::fromYaml(const YAML::Node& root) {
+  CemrlConfig c;
+  ConfigReader top(root, "root");
+  c.env = EnvConfig::fromYaml(top.child("env"));
+  // Dimensions come from the robot model itself.
+  const Environment probe(c.env);
+  const int obs = probe.observationDim(), act = probe.actionDim();
+
+  ConfigReader enc(top.child("encoder"), "encoder");
+  c.encoder.hidden = widths(enc, "hidden", c.encoder.hidden);
+  c.encoder.num_classes = enc.get("num_classes", c.encoder.num_classes);
+  c.encoder.latent_dim = enc.get("latent_dim", c.encoder.latent_dim);
+  c.encoder.context_length = enc.get("context_length", c.encoder.context_length);
+  c.encoder.learned_prior = enc.get("learned_prior", c.encoder.learned_prior);
+  c.encoder.prior_std = enc.get("prior_std", c.encoder.prior_std);
+  c.encoder.variance_floor = enc.get("variance_floor", c.encoder.variance_floor);
+  enc.finish();
+  c.encoder.input_dim = 2 * obs + act + 1;
+  require(c.encoder.num_classes >= 1 && c.encoder.latent_dim >= 1 &&
+              c.encoder.context_length >= 1,
+          "encoder num_classes, latent_dim and context_length must be >= 1");
+
+  ConfigReader dec(top.child("decoder"), "decoder");
+  c.decoder.hidden = widths(dec, "hidden", c.decoder.hidden);
+  c.decoder.state_dims = dec.get("state_dims", obs);
+  dec.finish();
+  c.decoder.obs_dim = obs;
+  c.decoder.action_dim = act;
+  c.decoder.latent_dim = c.encoder.latent_dim;
+  require(c.decoder.state_dims >= 1 && c.decoder.state_dims <= obs,
+          "decoder.state_dims must be in [1, " + std::to_string(obs) + "]");
+
+  ConfigReader rec(top.child("reconstruction"), "reconstruction");
+  auto& rc = c.reconstruction;
+  rc.lr = rec.get("lr", rc.lr);
+  rc.batch_size = rec.get("batch_size", rc.batch_size);
+  rc.max_steps = rec.get("max_steps", rc.max_steps);
+  rc.alpha_kl = rec.get("alpha_kl", rc.alpha_kl);
+  rc.beta_kl = rec.get("beta_kl", rc.beta_kl);
+  rc.validation_fraction = rec.get("validation_fraction", rc.validation_fraction);
+  rc.patience = rec.get("patience", rc.patience);
+  rc.eval_interval = rec.get("eval_interval", rc.eval_interval);
+  rc.reweight_interval = rec.get("reweight_interval", rc.reweight_interval);
+  rc.adaptive_weights = rec.get("adaptive_weights", rc.adaptive_weights);
+  rec.finish();
+  require(rc.lr > 0 && rc.batch_size >= 1 && rc.max_steps >= 0 && rc.eval_interval >= 1 &&
+              rc.reweight_interval >= 1 && rc.validation_fraction >= 0 &&
+              rc.validation_fraction < 1,
+          "reconstruction: lr > 0, batch_size >= 1, intervals >= 1, validation_fraction in [0, 1)");
+
+  ConfigReader sac(top.child("sac"), "sac");
+  std::vector<int> sac_hidden = widths(sac, "hidden", {300, 300, 300});
+  c.sac.hidden_sizes.assign(sac_hidden.begin(), sac_hidden.end());
+  c.sac.policy_lr = c.sac.q_lr = c.sac.alpha_lr = sac.get("lr", 3e-4);
+  c.sac.gamma = sac.get("gamma", c.sac.gamma);
+  c.sac.tau = sac.get("tau", c.sac.tau);
+  if (sac.child("target_entropy") && !sac.child("target_entropy").IsNull()) {
+    c.sac.target_entropy = sac.get("target_entropy", 0.0);
+  }
+  c.sac.initial_log_alpha = sac.get("initial_log_alpha", c.sac.initial_log_alpha);
+  sac.finish();
+  c.sac.obs_dim = obs;
+  c.sac.action_dim = act;
+  c.sac.latent_dim = c.encoder.latent_dim;
+  require(c.sac.gamma > 0 && c.sac.gamma <= 1 && c.sac.tau > 0 && c.sac.tau <= 1,
+          "sac: gamma and tau must be in (0, 1]");
+
+  ConfigReader tr(top.child("train"), "train");
+  auto& t = c.train;
+  t.epochs = tr.get("epochs", t.epochs);
+  t.seed = tr.get("seed", t.seed);
+  t.buffer_capacity = tr.get("buffer_capacity", t.buffer_capacity);
+  t.collect_episodes = tr.get("collect_episodes", t.collect_episodes);
+  t.collect_steps = tr.get("collect_steps", t.collect_steps);
+  t.sac_steps = tr.get("sac_steps", t.sac_steps);
+  t.sac_batch_size = tr.get("sac_batch_size", t.sac_batch_size);
+  t.checkpoint_every = tr.get("checkpoint_every", t.checkpoint_every);
+  t.snapshot_buffer = tr.get("snapshot_buffer", t.snapshot_buffer);
+  tr.finish();
+  require(t.epochs >= 0 && t.buffer_capacity >= 1 && t.collect_episodes >= 0 &&
+              t.collect_steps >= 0 && t.sac_steps >= 0 && t.sac_batch_size >= 1 &&
+              t.checkpoint_every >= 1,
+          "train: counts must be >= 0 (buffer_capacity, sac_batch_size, checkpoint_every >= 1)");
+  c.sac.seed = t.seed;
+
+  ConfigReader ev(top.child("eval"), "eval");
+  auto& e = c.eval;
+  e.episodes = ev.get("episodes", e.episodes);
+  e.episode_length = ev.get("episode_length", e.episode_length);
+  e.switching = TriggerConfig::fromYaml(ev.child("switching"), "eval.switching", e.switching);
+  e.every = ev.get("every", e.every);
+  e.tolerance = ev.get("tolerance", e.tolerance);
+  e.settle_window = ev.get("settle_window", e.settle_window);
+  e.exclude_after_change = ev.get("exclude_after_change", e.exclude_after_change);
+  ev.finish();
+  require(e.episodes >= 0 && e.episode_length >= 0 && e.every >= 1 && e.tolerance > 0 &&
+              e.settle_window >= 1 && e.exclude_after_change >= 0,
+          "eval: episodes >= 0, every >= 1, tolerance > 0, settle_window >= 1");
+  top.finish();
+
+  std::ostringstream text;
+  text << root;
+  c.yaml = text.str();
+  return c;
+}
+
+CemrlConfig CemrlConfig::fromFile(const std::string& path) {
+  try {
+    return fromYaml(loadYamlFile(path));
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(path + ": " + e.what());
+  }
+}
+
+CemrlConfig CemrlConfig::fromText(const std::string& yaml) { return fromYaml(YAML::Load(yaml)); }
+
+}  // namespace cemrl

@@ -1,0 +1,248 @@
+#include "cemrl/train/cemrl_trainer.h"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "cemrl/io/checkpoint.h"
+#include "cemrl/model/task_inference.h"
+
+namespace cemrl {
+
+namespace fs = std::filesystem;
+
+namespace {
+constexpr const char* kCheckpoint = "checkpoint.ckpt";
+constexpr const char* kModel = "model.ckpt";
+constexpr const char* kBuffer = "buffer.snapshot";
+constexpr const char* kCsv = "progress.csv";
+
+std::string rngState(const std::mt19937_64& rng) {
+  std::ostringstream out;
+  out << rng;
+  return out.str();
+}
+
+double now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+}  // namespace
+
+CemrlTrainer::CemrlTrainer(const CemrlConfig& config, std::string out_dir)
+    : config_(config),
+      out_dir_(std::move(out_dir)),
+      model_(std::make_unique<CemrlModel>(config)),
+      rng_(config.train.seed) {
+  env_ = std::make_unique<Environment>(config.env);
+  buffer_ = std::make_unique<ReplayBuffer>(config.train.buffer_capacity, env_->observationDim(),
+                                           env_->actionDim(), config.encoder.latent_dim);
+  reconstruction_ = std::make_unique<ReconstructionTrainer>(
+      config.reconstruction, model_->encoder(), model_->decoder());
+  batch_.resize(config.sac, config.train.sac_batch_size);
+  fs::create_directories(out_dir_);
+  std::ofstream(out_dir_ + "/config.yaml") << config.yaml << "\n";
+}
+
+double CemrlTrainer::collect(int episodes, int steps) {
+  env_->setTaskSplit(TaskSplit::Train);
+  TaskInference inference(model_->encoder(), model_->normalizer(), env_->observationDim(),
+                          env_->actionDim());
+  const int O = env_->observationDim(), D = config_.encoder.latent_dim;
+  Eigen::MatrixXf obs_z(O + D, 1);
+  Eigen::VectorXd action(env_->actionDim());
+  double total = 0;
+  for (int e = 0; e < episodes; ++e) {
+    const uint64_t episode = ++episodes_collected_;
+    // Episode seeds are a function of the run seed and the episode number.
+    const Transition* t = &env_->reset(config_.train.seed * 1000003ULL + episode);
+    inference.reset();
+    double episode_return = 0;
+    for (int k = 0; k < steps && !env_->episodeOver(); ++k) {
+      obs_z.topRows(O) = t->next_state.cast<float>();
+      obs_z.bottomRows(D) = inference.infer().z;
+      action = model_->sac().act(obs_z, false, rng_).cast<double>();
+      t = &env_->step(action);
+      episode_return += t->reward;
+      if (t->diverged) break;  // its next_state is not a real successor: drop it
+      buffer_->add(episode, t->step, t->state.cast<float>(), t->action.cast<float>(),
+                   static_cast<float>(t->reward), t->next_state.cast<float>(), t->done,
+                   static_cast<float>(t->task.params[0]));
+      inference.observe(t->state.cast<float>(), t->action.cast<float>(),
+                        static_cast<float>(t->reward), t->next_state.cast<float>());
+      ++model_->env_steps;
+    }
+    total += episode_return;
+  }
+  return episodes ? total / episodes : 0.0;
+}
+
+SacLosses CemrlTrainer::trainSac(int steps) {
+  SacLosses last;
+  const int B = config_.train.sac_batch_size;
+  for (int i = 0; i < steps; ++i) {
+    buffer_->sample(B, rng_, slots_);
+    for (int b = 0; b < B; ++b) {
+      const int s = slots_[b];
+      batch_.obs.col(b) = buffer_->states().col(s);
+      batch_.z.col(b) = buffer_->latents().col(s);
+      batch_.action.col(b) = buffer_->actions().col(s);
+      batch_.reward(0, b) = buffer_->rewards()[s];
+      batch_.next_obs.col(b) = buffer_->nextStates().col(s);
+      // The next state's z is the stored z of the next transition: what the policy
+      // would act on there (its own z at the episode's last stored step).
+      batch_.next_z.col(b) = buffer_->latents().col(buffer_->nextSlot(s));
+      batch_.not_done(0, b) = buffer_->done(s) ? 0.0f : 1.0f;
+    }
+    last = model_->sac().update(batch_, rng_);
+  }
+  return last;
+}
+
+EpochLog CemrlTrainer::runEpoch() {
+  const double start = now();
+  const int steps = config_.train.collect_steps > 0 ? config_.train.collect_steps
+                                                     : config_.env.episode_length;
+  const double collect_return = collect(config_.train.collect_episodes, steps);
+  return update(collect_return, now() - start);
+}
+
+void CemrlTrainer::addTransition(uint64_t episode, int step, const Eigen::VectorXf& state,
+                                 const Eigen::VectorXf& action, float reward,
+                                 const Eigen::VectorXf& next_state, bool done, float task_param) {
+  buffer_->add(episode, step, state, action, reward, next_state, done, task_param);
+  ++model_->env_steps;
+}
+
+std::string CemrlTrainer::modelPath() const { return out_dir_ + "/" + kModel; }
+
+EpochLog CemrlTrainer::update(double collect_return, double collect_seconds) {
+  const double start = now();
+  EpochLog log;
+  log.epoch = ++model_->epoch;
+  log.collect_return = collect_return;
+  if (buffer_->size() > 0) {
+    model_->normalizer().fit(*buffer_);
+    if (config_.reconstruction.max_steps > 0) {
+      log.reconstruction = reconstruction_->train(*buffer_, model_->normalizer(), rng_);
+    }
+    relabeler_.relabel(*buffer_, model_->encoder(), model_->normalizer());
+    log.sac = trainSac(config_.train.sac_steps);
+  }
+  if (config_.eval.episodes > 0 && log.epoch % config_.eval.every == 0) {
+    Evaluator evaluator(config_, *model_);
+    // Evaluation seeds are fixed across epochs: learning curves compare like with like.
+    log.eval_switch = evaluator.run(config_.eval.episodes, true, 1000000);
+    log.eval_fixed = evaluator.run(config_.eval.episodes, false, 2000000);
+    log.evaluated = true;
+  }
+  log.epoch_seconds = collect_seconds + (now() - start);
+  model_->train_time += log.epoch_seconds;
+  log.wall_time = model_->train_time;
+  log.env_steps = model_->env_steps;
+  appendCsv(log);
+  if (log.epoch % config_.train.checkpoint_every == 0) saveCheckpoint();
+  return log;
+}
+
+void CemrlTrainer::run(const std::function<void(const EpochLog&)>& on_epoch) {
+  while (model_->epoch < config_.train.epochs) {
+    const EpochLog log = runEpoch();
+    if (on_epoch) on_epoch(log);
+  }
+  if (model_->epoch % config_.train.checkpoint_every != 0) saveCheckpoint();
+}
+
+void CemrlTrainer::appendCsv(const EpochLog& log) {
+  const std::string path = out_dir_ + "/" + kCsv;
+  const bool fresh = !fs::exists(path);
+  std::ofstream out(path, std::ios::app);
+  if (fresh) {
+    out << "epoch,env_steps,wall_time_s,collect_return,eval_return_switch,eval_return_fixed,"
+           "eval_velocity_error_switch,eval_settle_ticks_switch,eval_settled_fraction_switch,"
+           "eval_velocity_error_fixed,elbo_loss,elbo_validation,state_loss,reward_loss,kl_z,"
+           "kl_y,recon_steps,q1_loss,q2_loss,policy_loss,alpha,log_pi\n";
+  }
+  const auto& r = log.reconstruction;
+  const auto& s = log.sac;
+  const double nan = std::nan("");
+  auto ev = [&](double v) { return log.evaluated ? v : nan; };
+  out << log.epoch << ',' << log.env_steps << ',' << log.wall_time << ',' << log.collect_return
+      << ',' << ev(log.eval_switch.mean_return) << ',' << ev(log.eval_fixed.mean_return) << ','
+      << ev(log.eval_switch.velocity_error) << ',' << ev(log.eval_switch.settle_ticks) << ','
+      << ev(log.eval_switch.settled_fraction) << ',' << ev(log.eval_fixed.velocity_error) << ','
+      << r.train_loss << ',' << r.validation_loss << ',' << r.state_loss << ',' << r.reward_loss
+      << ',' << r.kl_z << ',' << r.kl_y << ',' << r.steps << ',' << s.q1_loss << ',' << s.q2_loss
+      << ',' << s.policy_loss << ',' << s.alpha << ',' << s.log_pi_mean << '\n';
+}
+
+void CemrlTrainer::saveCheckpoint() {
+  ++model_->version;
+  // Buffer first: the checkpoint names the buffer state it goes with, so a crash
+  // between the two writes is detected on resume instead of mixing states.
+  if (config_.train.snapshot_buffer) {
+    Checkpoint snapshot;
+    snapshot.putBytes("buffer", buffer_->serialize());
+    snapshot.save(out_dir_ + "/" + kBuffer);
+  }
+  Checkpoint weights;
+  model_->write(weights, false);
+  weights.save(out_dir_ + "/" + kModel);
+
+  Checkpoint full;
+  model_->write(full, true);
+  writeAdam(full, "adam.reconstruction", reconstruction_->optimizer());
+  full.putDouble("trainer.state_weight", reconstruction_->stateWeight());
+  full.putDouble("trainer.reward_weight", reconstruction_->rewardWeight());
+  full.putText("trainer.rng", rngState(rng_));
+  full.putInt("trainer.episodes_collected", static_cast<int64_t>(episodes_collected_));
+  full.putInt("trainer.buffer_total", static_cast<int64_t>(buffer_->totalAdded()));
+  full.save(out_dir_ + "/" + kCheckpoint);
+}
+
+void CemrlTrainer::resume() {
+  const std::string path = out_dir_ + "/" + kCheckpoint;
+  const Checkpoint full = Checkpoint::load(path);
+  if (full.text("config") != config_.yaml) {
+    throw std::runtime_error("cannot resume from '" + path +
+                             "': it was written with another config (see " + out_dir_ +
+                             "/config.yaml of that run)");
+  }
+  auto model = CemrlModel::read(full, true);
+  const auto buffer_total = static_cast<uint64_t>(full.integer("trainer.buffer_total"));
+  auto buffer = std::make_unique<ReplayBuffer>(config_.train.buffer_capacity,
+                                               env_->observationDim(), env_->actionDim(),
+                                               config_.encoder.latent_dim);
+  if (config_.train.snapshot_buffer) {
+    const Checkpoint snapshot = Checkpoint::load(out_dir_ + "/" + kBuffer);
+    try {
+      buffer->deserialize(snapshot.bytes("buffer"));
+    } catch (const std::runtime_error& e) {
+      throw std::runtime_error("cannot resume: buffer snapshot: " + std::string(e.what()));
+    }
+    if (buffer->totalAdded() != buffer_total) {
+      throw std::runtime_error("cannot resume: the buffer snapshot holds " +
+                               std::to_string(buffer->totalAdded()) +
+                               " transitions, the checkpoint expects " +
+                               std::to_string(buffer_total) + " (interrupted between writes)");
+    }
+  }
+  auto reconstruction = std::make_unique<ReconstructionTrainer>(
+      config_.reconstruction, model->encoder(), model->decoder());
+  readAdam(full, "adam.reconstruction", reconstruction->optimizer());
+  reconstruction->setWeights(full.real("trainer.state_weight"), full.real("trainer.reward_weight"));
+  std::istringstream rng_text(full.text("trainer.rng"));
+  std::mt19937_64 rng;
+  rng_text >> rng;
+  if (!rng_text) throw std::runtime_error("checkpoint '" + path + "': bad trainer.rng");
+
+  // All read: commit.
+  model_ = std::move(model);
+  buffer_ = std::move(buffer);
+  reconstruction_ = std::move(reconstruction);
+  rng_ = rng;
+  episodes_collected_ = static_cast<uint64_t>(full.integer("trainer.episodes_collected"));
+}
+
+}  // namespace cemrl

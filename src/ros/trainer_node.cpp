@@ -1,0 +1,233 @@
+#include "cemrl_ros/trainer_node.h"
+
+#include <cstdlib>
+
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
+
+#include "cemrl_ros/CheckpointInfo.h"
+
+namespace cemrl_ros {
+
+TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
+  std::string config_file;
+  if (!pnh_.getParam("config_file", config_file) || config_file.empty()) {
+    throw std::invalid_argument("~config_file is required (a YAML config as for cemrl_train)");
+  }
+  config_ = cemrl::CemrlConfig::fromFile(config_file);
+  const char* home = std::getenv("HOME");
+  const std::string out_dir =
+      pnh_.param<std::string>("out_dir", std::string(home ? home : "/tmp") + "/.ros/cemrl_trainer");
+  bags_ = pnh_.param("bags", std::vector<std::string>{});
+  bag_topic_ = pnh_.param<std::string>("bag_topic", "transition");
+  transitions_per_update_ = pnh_.param("transitions_per_update", 4000);
+  min_transitions_ = pnh_.param("min_transitions", 1000);
+  max_updates_ = pnh_.param("max_updates", 0);
+  progress_period_ = pnh_.param("progress_period", 10.0);
+  if (transitions_per_update_ < 1 || min_transitions_ < 1) {
+    throw std::invalid_argument("~transitions_per_update and ~min_transitions must be >= 1");
+  }
+  // Separates this run's episodes from those of earlier runs in a resumed buffer.
+  session_ = static_cast<uint32_t>(ros::WallTime::now().sec);
+
+  trainer_ = std::make_unique<cemrl::CemrlTrainer>(config_, out_dir);
+  if (pnh_.param("resume", false)) trainer_->resume();
+  obs_dim_ = trainer_->buffer().obsDim();
+  action_dim_ = trainer_->buffer().actionDim();
+  env_steps_ = trainer_->model().env_steps;
+  version_ = trainer_->model().version;
+
+  checkpoint_pub_ = nh_.advertise<CheckpointInfo>("checkpoint", 1, true);
+  save_srv_ = pnh_.advertiseService("save_checkpoint", &TrainerNode::onSave, this);
+  const auto topics = pnh_.param("transition_topics", std::vector<std::string>{"transition"});
+  for (size_t i = 0; i < topics.size(); ++i) {
+    const uint32_t source = static_cast<uint32_t>(i + 1);
+    subs_.push_back(nh_.subscribe<Transition>(
+        topics[i], 1000, [this, source](const Transition::ConstPtr& m) { onTransition(m, source); },
+        ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay()));
+  }
+  diagnostics_.setHardwareID("cemrl_trainer");
+  diagnostics_.add("training", this, &TrainerNode::diagnose);
+  diag_timer_ = nh_.createTimer(ros::Duration(1.0), [this](const ros::TimerEvent&) {
+    diagnostics_.update();
+  });
+  ROS_INFO("trainer: %zu live topic(s), %zu bag(s), update every %d transitions, out %s",
+           topics.size(), bags_.size(), transitions_per_update_, out_dir.c_str());
+  thread_ = std::thread(&TrainerNode::trainLoop, this);
+}
+
+TrainerNode::~TrainerNode() {
+  stop_ = true;
+  wake_.notify_all();
+  if (thread_.joinable()) thread_.join();
+}
+
+void TrainerNode::stage(const Transition& msg, uint32_t source, const std::string& origin) {
+  ++received_;
+  BufferEntry entry;
+  std::string reason;
+  switch (toBufferEntry(msg, obs_dim_, action_dim_, episodeKey(session_, source, msg.episode),
+                        entry, reason)) {
+    case EntryStatus::Skipped:
+      ++skipped_;
+      return;
+    case EntryStatus::Rejected:
+      ++rejected_;
+      ROS_WARN_THROTTLE(5.0, "trainer: rejected a transition from %s: %s (%lu rejected)",
+                        origin.c_str(), reason.c_str(), static_cast<unsigned long>(rejected_));
+      return;
+    case EntryStatus::Ok:
+      break;
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  staged_.push_back(std::move(entry));
+  wake_.notify_all();
+}
+
+void TrainerNode::onTransition(const Transition::ConstPtr& msg, uint32_t source) {
+  stage(*msg, source, subs_.empty() ? "a topic" : "topic " + std::to_string(source));
+}
+
+void TrainerNode::readBags() {
+  for (size_t i = 0; i < bags_.size(); ++i) {
+    const uint32_t source = static_cast<uint32_t>(1000 + i);
+    try {
+      rosbag::Bag bag(bags_[i], rosbag::bagmode::Read);
+      rosbag::View view(bag, rosbag::TopicQuery(bag_topic_));
+      if (view.size() == 0) {
+        ROS_ERROR("trainer: bag '%s' has no messages on '%s'", bags_[i].c_str(), bag_topic_.c_str());
+        continue;
+      }
+      size_t count = 0;
+      for (const rosbag::MessageInstance& m : view) {
+        Transition::ConstPtr msg = m.instantiate<Transition>();
+        if (!msg) {
+          ROS_ERROR("trainer: bag '%s' topic '%s' holds %s, not cemrl_ros/Transition",
+                    bags_[i].c_str(), bag_topic_.c_str(), m.getDataType().c_str());
+          break;
+        }
+        stage(*msg, source, "bag " + bags_[i]);
+        ++count;
+      }
+      ROS_INFO("trainer: read %zu transitions from '%s'", count, bags_[i].c_str());
+    } catch (const rosbag::BagException& e) {
+      ROS_ERROR("trainer: cannot read bag '%s': %s", bags_[i].c_str(), e.what());
+    }
+  }
+}
+
+void TrainerNode::announce() {
+  CheckpointInfo info;
+  info.header.stamp = ros::Time::now();
+  info.path = trainer_->modelPath();
+  info.version = trainer_->model().version;
+  info.env_steps = trainer_->model().env_steps;
+  info.train_time = trainer_->model().train_time;
+  version_ = info.version;
+  checkpoint_pub_.publish(info);
+}
+
+void TrainerNode::trainLoop() {
+  readBags();
+  std::vector<BufferEntry> batch;
+  ros::WallTime last_progress = ros::WallTime::now();
+  while (!stop_ && ros::ok()) {
+    bool save_now = false;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      wake_.wait_for(lock, std::chrono::milliseconds(200));
+      batch.swap(staged_);
+      save_now = save_requested_;
+    }
+    for (const BufferEntry& e : batch) {
+      try {
+        trainer_->addTransition(e.episode, e.step, e.state, e.action, e.reward, e.next_state,
+                                e.done, e.task_param);
+        ++since_update_;
+      } catch (const std::exception& ex) {
+        ++rejected_;
+        ROS_WARN_THROTTLE(5.0, "trainer: buffer refused a transition: %s", ex.what());
+      }
+    }
+    batch.clear();
+    env_steps_ = trainer_->model().env_steps;
+    const bool enough = trainer_->buffer().size() >= min_transitions_ &&
+                        since_update_ >= static_cast<uint64_t>(transitions_per_update_);
+    if (enough && (max_updates_ == 0 || updates_ < max_updates_)) {
+      const cemrl::EpochLog log = trainer_->update();
+      since_update_ = 0;
+      ++updates_;
+      last_update_seconds_ = log.epoch_seconds;
+      if (log.epoch % config_.train.checkpoint_every == 0) announce();
+      ROS_INFO("trainer: update %d | %lu env steps | elbo %.3f (%d steps) | q1 %.3f | alpha %.3f"
+               " | eval %.1f | %.1f s",
+               log.epoch, static_cast<unsigned long>(log.env_steps), log.reconstruction.train_loss,
+               log.reconstruction.steps, log.sac.q1_loss, log.sac.alpha,
+               log.eval_switch.mean_return, log.epoch_seconds);
+    }
+    if (save_now) {
+      std::string message;
+      try {
+        trainer_->saveCheckpoint();
+        announce();
+        message = "saved version " + std::to_string(trainer_->model().version);
+      } catch (const std::exception& e) {
+        message = std::string("save failed: ") + e.what();
+      }
+      std::lock_guard<std::mutex> lock(mutex_);
+      save_requested_ = false;
+      saved_ = true;
+      save_message_ = message;
+      wake_.notify_all();
+    }
+    if ((ros::WallTime::now() - last_progress).toSec() > progress_period_) {
+      last_progress = ros::WallTime::now();
+      ROS_INFO("trainer: %lu transitions in the buffer, %lu until the next update",
+               static_cast<unsigned long>(trainer_->buffer().size()),
+               static_cast<unsigned long>(std::max<int64_t>(
+                   0, std::max<int64_t>(
+                          transitions_per_update_ - static_cast<int64_t>(since_update_),
+                          min_transitions_ - static_cast<int64_t>(trainer_->buffer().size())))));
+    }
+  }
+}
+
+bool TrainerNode::onSave(SaveCheckpoint::Request& req, SaveCheckpoint::Response& res) {
+  if (!req.path.empty()) {
+    res.success = false;
+    res.message = "the trainer writes to its ~out_dir only; call with an empty path";
+    return true;
+  }
+  std::unique_lock<std::mutex> lock(mutex_);
+  save_requested_ = true;
+  saved_ = false;
+  wake_.notify_all();
+  // The training thread saves after its current update.
+  if (!wake_.wait_for(lock, std::chrono::seconds(600), [this] { return saved_; })) {
+    res.success = false;
+    res.message = "timed out waiting for the training thread";
+    return true;
+  }
+  res.success = save_message_.rfind("saved", 0) == 0;
+  res.message = save_message_;
+  res.path = trainer_->modelPath();
+  res.version = version_;
+  return true;
+}
+
+void TrainerNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
+  if (rejected_ > 0 && rejected_ * 10 > received_) {
+    stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "many rejected transitions");
+  } else {
+    stat.summaryf(diagnostic_msgs::DiagnosticStatus::OK, "%d updates", updates_.load());
+  }
+  stat.add("updates", updates_.load());
+  stat.add("env steps", env_steps_.load());
+  stat.add("checkpoint version", version_.load());
+  stat.add("received transitions", received_.load());
+  stat.add("rejected transitions", rejected_.load());
+  stat.add("skipped (reset markers, diverged)", skipped_.load());
+  stat.add("last update (s)", last_update_seconds_.load());
+}
+
+}  // namespace cemrl_ros

@@ -1,0 +1,70 @@
+// cemrl_train --config <yaml> --out <dir> [--resume] [--epochs N]
+// ROS-free CEMRL training, in-process at full speed, on the same core as the nodes.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include <CLI/CLI.hpp>
+
+#include "cemrl/train/cemrl_trainer.h"
+
+namespace {
+
+std::string duration(double seconds) {
+  char text[32];
+  const long s = static_cast<long>(seconds);
+  std::snprintf(text, sizeof(text), "%ld:%02ld:%02ld", s / 3600, (s / 60) % 60, s % 60);
+  return text;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Train a CEMRL agent (encoder, decoder, SAC) on a config's environment."};
+  std::string config_path, out_dir;
+  bool resume = false;
+  int epochs = -1;
+  app.add_option("--config", config_path, "YAML config (env, encoder, decoder, "
+                 "reconstruction, sac, train, eval sections)")->required()->check(CLI::ExistingFile);
+  app.add_option("--out", out_dir, "output directory: checkpoint.ckpt, model.ckpt, "
+                 "buffer.snapshot, progress.csv")->required();
+  app.add_flag("--resume", resume, "continue from the checkpoint and buffer snapshot in --out");
+  app.add_option("--epochs", epochs, "override train.epochs (total, counting resumed epochs)");
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    cemrl::CemrlConfig config = cemrl::CemrlConfig::fromFile(config_path);
+    if (epochs >= 0) config.train.epochs = epochs;
+    if (!resume && std::filesystem::exists(out_dir + "/checkpoint.ckpt")) {
+      std::fprintf(stderr, "%s already holds a run: pass --resume to continue it, or choose "
+                   "another --out\n", out_dir.c_str());
+      return 2;
+    }
+    cemrl::CemrlTrainer trainer(config, out_dir);
+    if (resume) {
+      trainer.resume();
+      std::printf("resumed %s at epoch %d, %lu env steps\n", out_dir.c_str(), trainer.epoch(),
+                  static_cast<unsigned long>(trainer.model().env_steps));
+    }
+    const int start_epoch = trainer.epoch();
+    double spent = 0;
+    trainer.run([&](const cemrl::EpochLog& log) {
+      spent += log.epoch_seconds;
+      const int done = log.epoch - start_epoch;
+      const double eta = spent / done * (config.train.epochs - log.epoch);
+      std::printf("epoch %d/%d | %lu steps | %s | collect %.1f | eval %.1f (fixed %.1f) | "
+                  "|v-g| %.2f | elbo %.3f (%d steps) | q %.3f | alpha %.3f | ETA %s\n",
+                  log.epoch, config.train.epochs, static_cast<unsigned long>(log.env_steps),
+                  duration(log.wall_time).c_str(), log.collect_return,
+                  log.eval_switch.mean_return, log.eval_fixed.mean_return,
+                  log.eval_switch.velocity_error, log.reconstruction.train_loss,
+                  log.reconstruction.steps, log.sac.q1_loss, log.sac.alpha, duration(eta).c_str());
+      std::fflush(stdout);
+    });
+    std::printf("done: %s/model.ckpt\n", out_dir.c_str());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "cemrl_train: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

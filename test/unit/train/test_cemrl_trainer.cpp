@@ -1,0 +1,135 @@
+// The epoch loop end to end on a tiny problem: determinism, checkpoints, resume.
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "cemrl/train/cemrl_trainer.h"
+
+namespace cemrl {
+namespace {
+
+const char* kTinyConfig = R"(
+env:
+  episode_length: 40
+  trigger: {mode: time, min_interval_steps: 10, max_interval_steps: 20}
+encoder: {hidden: [16], context_length: 4}
+decoder: {hidden: [16]}
+reconstruction: {batch_size: 32, max_steps: 30, eval_interval: 10, patience: 20}
+sac: {hidden: [16, 16]}
+train: {epochs: 2, seed: 5, buffer_capacity: 1000, collect_episodes: 2, sac_steps: 20, sac_batch_size: 32}
+eval: {episodes: 1, episode_length: 30}
+)";
+
+std::string freshDir(const std::string& name) {
+  const std::string dir = testing::TempDir() + "cemrl_trainer_" + name;
+  std::filesystem::remove_all(dir);
+  return dir;
+}
+
+std::vector<float> allWeights(CemrlModel& model) {
+  std::vector<float> out;
+  auto add = [&](const nn::ParamList<float>& list) {
+    for (const auto& p : list) out.insert(out.end(), p.value, p.value + p.size());
+  };
+  add(model.encoder().params());
+  add(model.decoder().params());
+  for (const auto& named : model.sac().namedParams()) add(*named.second);
+  return out;
+}
+
+TEST(CemrlTrainer, SameSeedSameWeights) {
+  const CemrlConfig config = CemrlConfig::fromText(kTinyConfig);
+  CemrlTrainer a(config, freshDir("a"));
+  CemrlTrainer b(config, freshDir("b"));
+  a.run();
+  b.run();
+  EXPECT_EQ(a.model().env_steps, 160u);
+  EXPECT_EQ(allWeights(a.model()), allWeights(b.model()));
+  CemrlConfig other = config;
+  other.train.seed = 6;
+  CemrlTrainer c(other, freshDir("c"));
+  c.run();
+  EXPECT_NE(allWeights(a.model()), allWeights(c.model()));
+}
+
+TEST(CemrlTrainer, WritesCheckpointsThatLoadAndCsv) {
+  const CemrlConfig config = CemrlConfig::fromText(kTinyConfig);
+  const std::string dir = freshDir("files");
+  CemrlTrainer trainer(config, dir);
+  trainer.run();
+  for (const char* f : {"checkpoint.ckpt", "model.ckpt", "buffer.snapshot", "progress.csv",
+                        "config.yaml"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir + "/" + f)) << f;
+  }
+  auto loaded = CemrlModel::load(dir + "/model.ckpt");
+  EXPECT_EQ(allWeights(*loaded), allWeights(trainer.model()));
+  EXPECT_EQ(loaded->version, 2u);
+  EXPECT_EQ(loaded->env_steps, 160u);
+  EXPECT_EQ(loaded->normalizer().mean(), trainer.model().normalizer().mean());
+  std::ifstream csv(dir + "/progress.csv");
+  int lines = 0;
+  for (std::string line; std::getline(csv, line);) ++lines;
+  EXPECT_EQ(lines, 3) << "header and one row per epoch";
+}
+
+TEST(CemrlTrainer, ResumeContinuesExactlyWhereItStopped) {
+  CemrlConfig config = CemrlConfig::fromText(kTinyConfig);
+  CemrlTrainer straight(config, freshDir("straight"));
+  straight.run();
+
+  const std::string dir = freshDir("resumed");
+  CemrlConfig first_half = config;
+  {
+    CemrlTrainer part(config, dir);
+    part.runEpoch();
+    part.saveCheckpoint();
+  }
+  CemrlTrainer resumed(config, dir);
+  resumed.resume();
+  EXPECT_EQ(resumed.epoch(), 1);
+  resumed.run();
+  EXPECT_EQ(resumed.epoch(), 2);
+  EXPECT_EQ(resumed.model().env_steps, straight.model().env_steps);
+  EXPECT_EQ(allWeights(resumed.model()), allWeights(straight.model()));
+}
+
+TEST(CemrlTrainer, ResumeRefusesOtherConfigsAndMissingFiles) {
+  const CemrlConfig config = CemrlConfig::fromText(kTinyConfig);
+  const std::string dir = freshDir("refuse");
+  EXPECT_THROW(CemrlTrainer(config, dir).resume(), std::runtime_error);
+  {
+    CemrlTrainer t(config, dir);
+    t.runEpoch();
+  }
+  CemrlConfig other = CemrlConfig::fromText(std::string(kTinyConfig) + "\n# changed\n");
+  other.yaml += "x";
+  EXPECT_THROW(CemrlTrainer(other, dir).resume(), std::runtime_error);
+  std::filesystem::remove(dir + "/buffer.snapshot");
+  EXPECT_THROW(CemrlTrainer(config, dir).resume(), std::runtime_error);
+}
+
+TEST(CemrlConfig, ShippedConfigsLoad) {
+  for (const char* name : {"cheetah_non_stationary_vel", "cheetah_stationary_vel",
+                           "cheetah_non_stationary_dir", "cheetah_stationary_dir"}) {
+    const CemrlConfig c = CemrlConfig::fromFile(packageDir() + "/config/" + name + ".yaml");
+    EXPECT_EQ(c.encoder.context_length, 10) << name;
+    EXPECT_EQ(c.encoder.num_classes,
+              c.env.tasks.family == TaskFamily::GoalDirection ? 2 : 1) << name;
+  }
+}
+
+TEST(CemrlConfig, RejectsUnknownSectionsAndKeys) {
+  EXPECT_THROW(CemrlConfig::fromText(std::string(kTinyConfig) + "trainer: {}\n"),
+               std::invalid_argument);
+  EXPECT_THROW(CemrlConfig::fromText("encoder: {hiden: [3]}\n"), std::invalid_argument);
+  EXPECT_THROW(CemrlConfig::fromText("sac: {gamma: 2}\n"), std::invalid_argument);
+  const CemrlConfig c = CemrlConfig::fromText("env: {tasks: {family: goal_direction}}\n"
+                                               "encoder: {num_classes: 2}\n");
+  EXPECT_EQ(c.encoder.input_dim, 47);
+  EXPECT_EQ(c.sac.obs_dim, 20);
+  EXPECT_EQ(c.decoder.state_dims, 20);
+}
+
+}  // namespace
+}  // namespace cemrl

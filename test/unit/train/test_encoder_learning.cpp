@@ -1,0 +1,95 @@
+// A real learning signal in CI time: on cheetah data from a few goal velocities, the
+// encoder trained by the ELBO alone (no labels) must order the velocities by z.
+#include <algorithm>
+#include <cstdio>
+#include <numeric>
+
+#include <gtest/gtest.h>
+
+#include "cemrl/env/environment.h"
+#include "cemrl/nn/random.h"
+#include "cemrl/train/reconstruction_trainer.h"
+#include "cemrl/train/relabeler.h"
+
+namespace cemrl {
+namespace {
+
+std::vector<double> ranks(const std::vector<double>& v) {
+  std::vector<int> order(v.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return v[a] < v[b]; });
+  std::vector<double> r(v.size());
+  for (size_t i = 0; i < order.size(); ++i) r[order[i]] = static_cast<double>(i);
+  return r;
+}
+
+double spearman(const std::vector<double>& a, const std::vector<double>& b) {
+  const auto ra = ranks(a), rb = ranks(b);
+  const double n = static_cast<double>(a.size());
+  double d2 = 0;
+  for (size_t i = 0; i < a.size(); ++i) d2 += (ra[i] - rb[i]) * (ra[i] - rb[i]);
+  return 1.0 - 6.0 * d2 / (n * (n * n - 1.0));
+}
+
+TEST(EncoderLearning, ZOrdersGoalVelocities) {
+  EnvConfig ec;
+  ec.episode_length = 100;
+  ec.trigger.mode = TriggerMode::None;
+  Environment env(ec);
+  const std::vector<double> goals = {0.5, 1.0, 1.5, 2.0, 2.5, 3.0};
+  ReplayBuffer buffer(20000, env.observationDim(), env.actionDim(), 1);
+  std::mt19937_64 rng(1);
+  uint64_t episode = 0;
+  Eigen::VectorXd action(env.actionDim());
+  for (int repeat = 0; repeat < 4; ++repeat) {
+    for (size_t g = 0; g < goals.size(); ++g) {
+      env.reset(++episode, goalVelocityTask(goals[g]));
+      while (!env.episodeOver()) {
+        for (int i = 0; i < action.size(); ++i) action[i] = nn::uniform(rng, -1, 1);
+        const Transition& t = env.step(action);
+        buffer.add(episode, t.step, t.state.cast<float>(), t.action.cast<float>(),
+                   static_cast<float>(t.reward), t.next_state.cast<float>(), t.done,
+                   static_cast<float>(goals[g]));
+      }
+    }
+  }
+  Normalizer normalizer(buffer.featureDim());
+  normalizer.fit(buffer);
+
+  EncoderConfig enc_config;
+  enc_config.input_dim = buffer.featureDim();
+  enc_config.hidden = {64, 64};
+  enc_config.context_length = 5;
+  DecoderConfig dec_config;
+  dec_config.hidden = {64, 64};
+  std::mt19937_64 init(2);
+  GmmEncoder<float> encoder(enc_config, init);
+  Decoder<float> decoder(dec_config, init);
+  ReconstructionConfig rc;
+  rc.batch_size = 128;
+  rc.max_steps = 1500;
+  rc.lr = 1e-3;
+  ReconstructionTrainer trainer(rc, encoder, decoder);
+  const ReconstructionStats stats = trainer.train(buffer, normalizer, rng);
+  EXPECT_GT(stats.steps, 200);
+
+  Relabeler().relabel(buffer, encoder, normalizer);
+  std::vector<double> mean_z(goals.size(), 0.0), count(goals.size(), 0.0);
+  for (int i = 0; i < buffer.size(); ++i) {
+    const int s = buffer.slot(i);
+    if (buffer.step(s) < 6) continue;  // full windows only
+    const size_t g = std::find(goals.begin(), goals.end(), buffer.taskParam(s)) - goals.begin();
+    mean_z[g] += buffer.latents()(0, s);
+    count[g] += 1;
+  }
+  for (size_t g = 0; g < goals.size(); ++g) mean_z[g] /= count[g];
+  const double rho = spearman(mean_z, goals);
+  std::printf("%d ELBO steps (early stop %d); mean z per goal:", stats.steps, stats.stopped_early);
+  for (double z : mean_z) std::printf(" %.3f", z);
+  std::printf("; Spearman %.3f\n", rho);
+  // z may order the velocities either way round: the sign of the code is arbitrary.
+  EXPECT_GE(std::abs(rho), 0.9) << "rank correlation " << rho;
+}
+
+}  // namespace
+}  // namespace cemrl
