@@ -31,7 +31,8 @@ class Environment {
   void setTaskSplit(TaskSplit split) { split_ = split; }
 
   // Starts an episode. Reset noise, trigger landmarks/intervals and task re-draws of the
-  // episode all come from `seed`. Without a task one is drawn from the current split.
+  // episode all come from `seed`. Without a task, a commanded one not yet applied is
+  // used, else one is drawn from the current split.
   // Returns the reset-marker transition (initial state in next_state).
   const Transition& reset(uint64_t seed, const std::optional<Task>& task = std::nullopt);
 

@@ -58,6 +58,8 @@ class GmmEncoder {
   const Mat& priorStd() const { return prior_std_; }
   void backwardPrior(const nn::ConstRef<Scalar>& d_prior_mean,
                      const nn::ConstRef<Scalar>& d_prior_std);
+  // Recomputes the prior from the learned prior's parameters (after loading weights).
+  void refreshPrior() { computePrior(); }
 
   // Network parameters (the shared MLP), then the learned prior's if any.
   nn::ParamList<Scalar> params();

@@ -48,7 +48,14 @@ Task withCanonicalIndex(Task task) {
 const Transition& Environment::reset(uint64_t seed, const std::optional<Task>& task) {
   if (task) checkTaskFits(*task);
   rng_.seed(seed);
-  task_ = task ? withCanonicalIndex(*task) : task_set_.draw(split_, rng_);
+  if (task) {
+    task_ = withCanonicalIndex(*task);
+  } else if (pending_task_) {
+    // A command that arrived after the last step of an episode applies to the next one.
+    task_ = *pending_task_;
+  } else {
+    task_ = task_set_.draw(split_, rng_);
+  }
   pending_task_.reset();
   trigger_.reset(rng_);
 

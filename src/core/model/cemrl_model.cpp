@@ -45,7 +45,7 @@ void CemrlModel::write(Checkpoint& ckpt, bool with_optimizers) const {
   ckpt.putFloats("normalizer.mean", normalizer_.mean());
   ckpt.putFloats("normalizer.std", normalizer_.stddev());
   if (with_optimizers) {
-    for (const auto& [name, adam] : const_cast<Sac<float>&>(*sac_).namedOptimizers()) {
+    for (const auto& [name, adam] : sac_->namedOptimizers()) {
       writeAdam(ckpt, "adam.sac." + name, *adam);
     }
   }
@@ -64,6 +64,7 @@ std::unique_ptr<CemrlModel> CemrlModel::read(const Checkpoint& ckpt, bool with_o
   model->train_time = ckpt.real("meta.train_time");
   model->epoch = static_cast<int>(ckpt.integer("meta.epoch"));
   ckpt.getParams("encoder", model->encoder_->params());
+  model->encoder_->refreshPrior();
   ckpt.getParams("decoder", model->decoder_->params());
   for (const auto& [name, params] : model->sac_->namedParams()) {
     ckpt.getParams("sac." + name, *params);

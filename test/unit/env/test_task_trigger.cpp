@@ -126,6 +126,18 @@ TEST(TaskTrigger, CommandBeforeTheFirstStepAppliesToIt) {
   EXPECT_EQ(env.step(kZero).task.params[0], 0.7);
 }
 
+TEST(TaskTrigger, CommandAfterTheLastStepAppliesToTheNextEpisode) {
+  EnvConfig c = configWith(TriggerMode::None);
+  c.episode_length = 3;
+  Environment env(c);
+  env.reset(5);
+  while (!env.episodeOver()) env.step(kZero);
+  env.setTask(goalVelocityTask(2.25));
+  EXPECT_EQ(env.reset(6).task.params[0], 2.25);
+  EXPECT_EQ(env.step(kZero).task.params[0], 2.25);
+  EXPECT_NE(env.reset(7).task.params[0], 2.25) << "a command applies once";
+}
+
 TEST(TaskTrigger, TestSplitDrawsTestTasks) {
   Environment env(configWith(TriggerMode::None));
   env.setTaskSplit(TaskSplit::Test);

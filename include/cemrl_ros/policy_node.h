@@ -1,0 +1,138 @@
+#pragma once
+
+// policy_node: the SAC policy pi(a | s, z). For every Transition that something follows
+// (not done, not truncated) it pairs next_state with the TaskBelief of the same stamp and
+// publishes one Action with that stamp, episode and step, and the same action as effort
+// commands in N m.
+//
+// Pairing: transition and belief may arrive in either order. A transition whose belief
+// has not come within ~belief_timeout is answered anyway, on the last belief of the same
+// episode, or on the prior mean of class 0 when there is none (a reset marker, or no
+// belief yet this episode: the prior is then what the encoder would say). Such answers,
+// and beliefs that come after them (late), are counted in the diagnostics.
+//
+// Subscribes
+//   transition       (cemrl_ros/Transition)   wrong sizes / NaN: rejected and counted
+//   belief           (cemrl_ros/TaskBelief)   sizes other than the model's K, D: rejected
+//                                             and counted
+//   checkpoint       (cemrl_ros/CheckpointInfo, latched)  hot reload (ModelReloader)
+// Publishes
+//   action           (cemrl_ros/Action)       in [-1, 1]; model_version = checkpoint's
+//   effort_command   (sensor_msgs/JointState) name + effort (N m) = action * the joint's
+//                                             URDF effort limit, in actuator order;
+//                                             not published without robot_description
+//   /diagnostics     actions, fallbacks (last belief / prior), late beliefs, rejected
+//                    transitions and beliefs, model version, reload counters, latency
+// Services
+//   ~load_checkpoint (cemrl_ros/LoadCheckpoint)  load a file now; a bad one is refused
+//                                             and the node keeps its model
+// Parameters
+//   robot_description   string  (none)  URDF; joint effort limits (read at start)
+//   ~checkpoint         string  ""      checkpoint file to load at start ("": wait)
+//   ~deterministic      bool    true    true: tanh(mean), for deployment; false: sampled,
+//                                       for data collection
+//   ~seed               int     0       seed of the sampling noise (~deterministic false)
+//   ~belief_timeout     double  0.1     s to wait for a transition's belief before acting
+//                                       on the last one; keep it below the sim's
+//                                       action_timeout (lockstep)
+//   ~diagnostic_period  double  1.0     s between diagnostics (diagnostic_updater)
+//
+// Threads: ticks run on the thread that calls run(); checkpoints are read and checked on
+// ModelReloader's thread and swapped in under a lock between two ticks.
+
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <ros/callback_queue.h>
+#include <ros/ros.h>
+#include <sensor_msgs/JointState.h>
+#include <urdf/model.h>
+
+#include "cemrl/model/cemrl_model.h"
+#include "cemrl_ros/Action.h"
+#include "cemrl_ros/TaskBelief.h"
+#include "cemrl_ros/Transition.h"
+#include "cemrl_ros/belief_conversions.h"
+#include "cemrl_ros/model_reloader.h"
+
+namespace cemrl_ros {
+
+class PolicyNode {
+ public:
+  PolicyNode(ros::NodeHandle nh, ros::NodeHandle pnh);
+  // Serves transitions and beliefs until ROS shuts down.
+  void run();
+
+ private:
+  struct Pending {
+    Transition::ConstPtr msg;
+    ros::WallTime received;
+  };
+  struct EarlyBelief {
+    ros::Time stamp;
+    Eigen::VectorXf z;
+  };
+
+  void onTransition(const Transition::ConstPtr& msg);
+  void onBelief(const TaskBelief::ConstPtr& msg);
+  // Answers the transitions whose belief is overdue (fallback belief).
+  void expirePending(const ros::WallTime& now);
+  // Publishes the action (and effort command) for `t` on `z`. Model lock held.
+  void act(const Transition& t, const Eigen::VectorXf& z, const ros::WallTime& received);
+  void actOnFallback(const Transition& t, const ros::WallTime& received);
+  void install(std::unique_ptr<cemrl::CemrlModel> model, const std::string& path);
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
+
+  ros::NodeHandle nh_, pnh_;
+  ros::CallbackQueue queue_;  // transitions and beliefs, served by run()
+  ros::Subscriber transition_sub_, belief_sub_;
+  ros::Publisher action_pub_, effort_pub_;
+  diagnostic_updater::Updater diagnostics_;
+
+  bool deterministic_ = true;
+  double belief_timeout_ = 0.1;
+  std::mt19937_64 rng_;
+  std::unique_ptr<urdf::Model> urdf_;  // null: no (valid) robot_description
+
+  // The model and what depends on it; swapped by install() under model_mutex_, which
+  // every tick holds.
+  std::mutex model_mutex_;
+  std::unique_ptr<cemrl::CemrlModel> model_;
+  int obs_dim_ = 0, action_dim_ = 0, num_classes_ = 0, latent_dim_ = 0;
+  uint32_t model_version_ = 0;
+  Eigen::VectorXf prior_z_;            // prior mean of class 0
+  Eigen::MatrixXf obs_z_;              // (O + D) x 1 policy input
+  std::vector<double> effort_limits_;  // N m per actuator; empty: no effort commands
+  std::vector<std::string> joint_names_;
+
+  // Pairing state.
+  std::deque<Pending> pending_;             // transitions waiting for their belief
+  std::deque<EarlyBelief> early_;           // beliefs that came before their transition
+  std::deque<ros::Time> answered_without_;  // stamps answered on a fallback
+  bool have_last_z_ = false;
+  uint32_t last_z_episode_ = 0;
+  Eigen::VectorXf last_z_;
+  TransitionInput input_;
+  Eigen::VectorXf z_;
+  Action action_msg_;
+  sensor_msgs::JointState effort_msg_;
+
+  // Counters for diagnostics (since start); latency over the diagnostics period.
+  uint64_t actions_ = 0, on_last_belief_ = 0, on_prior_ = 0, late_beliefs_ = 0;
+  uint64_t finals_ = 0, rejected_transitions_ = 0, rejected_beliefs_ = 0, no_model_ = 0;
+  uint64_t efforts_ = 0;
+  uint64_t diag_actions_ = 0, diag_fallbacks_ = 0, diag_rejected_ = 0;  // at the last report
+  std::string last_rejection_;
+  double latency_sum_ = 0.0, latency_max_ = 0.0;
+  uint64_t latency_count_ = 0;
+
+  // Last: destroyed first, so that its thread stops before what it installs into.
+  std::unique_ptr<ModelReloader> reloader_;
+};
+
+}  // namespace cemrl_ros

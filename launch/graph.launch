@@ -1,0 +1,51 @@
+<launch>
+  <!-- The whole CEMRL loop for one robot: sim_node and robot_state_publisher (from
+       sim.launch), inference_node (transition -> belief) and policy_node (transition +
+       belief -> action, effort_command). Every name is relative: ns:=cheetah_1 runs it
+       under a namespace, several side by side. Both nodes hot-reload the checkpoints a
+       trainer announces on the latched `checkpoint` topic of that namespace. -->
+  <arg name="ns" default="/" doc="namespace of this robot, e.g. cheetah_1 (/: none)"/>
+  <arg name="robot" default="half_cheetah" doc="robot model: models/ROBOT.xml and models/ROBOT.urdf"/>
+  <arg name="config" default="$(find cemrl_ros)/config/cheetah_non_stationary_vel.yaml"
+       doc="YAML config file of the sim (its env section: tasks, trigger, episode length)"/>
+  <arg name="mode" default="realtime" doc="realtime (fixed rate, latest action) or lockstep (wait for the answer to each transition)"/>
+  <arg name="rate" default="20.0" doc="control rate in Hz for realtime mode"/>
+  <arg name="action_timeout" default="0.5" doc="lockstep: seconds the sim waits for an action before applying zeros"/>
+  <arg name="checkpoint" default="" doc="checkpoint file (model.ckpt) for both nodes; empty: they wait for the checkpoint topic or their load_checkpoint service"/>
+  <arg name="deterministic" default="true" doc="true: the policy's mean action (deployment); false: sampled actions (data collection)"/>
+  <arg name="policy_seed" default="0" doc="seed of the policy's sampling noise (deterministic:=false)"/>
+  <arg name="belief_timeout" default="0.1" doc="seconds the policy waits for a transition's belief before acting on the last one (keep below action_timeout)"/>
+  <arg name="seed" default="0" doc="sim: seed of episode k is seed + k"/>
+  <arg name="task_split" default="test" doc="sim: draw tasks from the train or test task set"/>
+  <arg name="trigger" default="" doc="sim: override the config's trigger mode: none, time, location, command (empty: keep)"/>
+  <arg name="use_sim_time" default="false" doc="publish /clock and stamp with simulated time"/>
+  <arg name="status_period" default="1.0" doc="sim: seconds between status lines in the log (0: none)"/>
+  <arg name="output" default="screen" doc="where the nodes log: screen or log"/>
+
+  <include file="$(find cemrl_ros)/launch/sim.launch" ns="$(arg ns)">
+    <arg name="robot" value="$(arg robot)"/>
+    <arg name="config" value="$(arg config)"/>
+    <arg name="mode" value="$(arg mode)"/>
+    <arg name="rate" value="$(arg rate)"/>
+    <arg name="action_timeout" value="$(arg action_timeout)"/>
+    <arg name="use_sim_time" value="$(arg use_sim_time)"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="task_split" value="$(arg task_split)"/>
+    <arg name="trigger" value="$(arg trigger)"/>
+    <arg name="status_period" value="$(arg status_period)"/>
+    <arg name="output" value="$(arg output)"/>
+  </include>
+  <group ns="$(arg ns)">
+    <!-- Not required: without beliefs the policy still acts (on the last belief or the
+         prior) and says so in its diagnostics. -->
+    <node pkg="cemrl_ros" type="inference_node" name="inference" output="$(arg output)">
+      <param name="checkpoint" value="$(arg checkpoint)"/>
+    </node>
+    <node pkg="cemrl_ros" type="policy_node" name="policy" output="$(arg output)">
+      <param name="checkpoint" value="$(arg checkpoint)"/>
+      <param name="deterministic" value="$(arg deterministic)"/>
+      <param name="seed" value="$(arg policy_seed)"/>
+      <param name="belief_timeout" value="$(arg belief_timeout)"/>
+    </node>
+  </group>
+</launch>

@@ -1,0 +1,328 @@
+#include "cemrl_ros/policy_node.h"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+#include "cemrl/env/environment.h"
+#include "cemrl/model/task_inference.h"
+
+namespace cemrl_ros {
+
+namespace {
+// Bounds on the pairing buffers: a few ticks' worth is all that lockstep or real time
+// ever needs; more only means a peer has gone quiet.
+constexpr size_t kMaxPending = 64;
+constexpr size_t kMaxEarly = 64;
+constexpr size_t kMaxAnsweredWithout = 64;
+
+template <typename T>
+void pushBounded(std::deque<T>& q, T value, size_t max) {
+  q.push_back(std::move(value));
+  while (q.size() > max) q.pop_front();
+}
+}  // namespace
+
+PolicyNode::PolicyNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
+  deterministic_ = pnh_.param("deterministic", true);
+  belief_timeout_ = pnh_.param("belief_timeout", 0.1);
+  const int seed = pnh_.param("seed", 0);
+  if (!(belief_timeout_ > 0)) throw std::invalid_argument("~belief_timeout must be > 0");
+  rng_.seed(static_cast<uint64_t>(seed));
+
+  std::string urdf_xml;
+  if (!nh_.getParam("robot_description", urdf_xml)) {
+    ROS_WARN("policy: no robot_description parameter: publishing no effort commands");
+  } else {
+    urdf_ = std::make_unique<urdf::Model>();
+    if (!urdf_->initString(urdf_xml)) {
+      ROS_WARN("policy: robot_description is not a valid URDF: publishing no effort commands");
+      urdf_.reset();
+    }
+  }
+
+  ros::NodeHandle qnh(nh_);
+  qnh.setCallbackQueue(&queue_);
+  action_pub_ = nh_.advertise<Action>("action", 10);
+  effort_pub_ = nh_.advertise<sensor_msgs::JointState>("effort_command", 10);
+  diagnostics_.setHardwareID("cemrl_policy");
+  diagnostics_.add("policy", this, &PolicyNode::diagnose);
+
+  reloader_ = std::make_unique<ModelReloader>(
+      nh_, pnh_, "policy",
+      [this](std::unique_ptr<cemrl::CemrlModel> model, const std::string& path) {
+        install(std::move(model), path);
+      });
+  reloader_->start();
+  transition_sub_ = qnh.subscribe("transition", 100, &PolicyNode::onTransition, this,
+                                  ros::TransportHints().tcpNoDelay());
+  belief_sub_ =
+      qnh.subscribe("belief", 100, &PolicyNode::onBelief, this, ros::TransportHints().tcpNoDelay());
+  ROS_INFO("policy: %s actions, belief timeout %.3f s",
+           deterministic_ ? "deterministic" : "sampled", belief_timeout_);
+}
+
+void PolicyNode::run() {
+  // The global queue carries /clock for ros::Time (diagnostics).
+  ros::AsyncSpinner spinner(1);
+  spinner.start();
+  while (ros::ok()) {
+    // Wake up for the next overdue belief, or at least every 0.1 s.
+    double wait = 0.1;
+    {
+      std::lock_guard<std::mutex> lock(model_mutex_);
+      if (!pending_.empty()) {
+        const ros::WallTime due = pending_.front().received + ros::WallDuration(belief_timeout_);
+        wait = std::clamp((due - ros::WallTime::now()).toSec(), 0.0, 0.1);
+      }
+    }
+    queue_.callAvailable(ros::WallDuration(wait));
+    expirePending(ros::WallTime::now());
+    diagnostics_.update();
+  }
+}
+
+void PolicyNode::install(std::unique_ptr<cemrl::CemrlModel> model, const std::string& path) {
+  const cemrl::CemrlConfig& config = model->config();
+  const int obs = static_cast<int>(config.sac.obs_dim);
+  const int act = static_cast<int>(config.sac.action_dim);
+  const int K = config.encoder.num_classes;
+  const int D = config.encoder.latent_dim;
+
+  // The prior as the encoder gives it for an empty window (a learned prior is only
+  // up to date after a forward pass), class 0.
+  cemrl::TaskInference empty(model->encoder(), model->normalizer(), obs, act);
+  const Eigen::VectorXf prior_z = empty.infer().means.segment(0, D);
+
+  // Effort limits in actuator order: the joint names come from the model's own robot
+  // (the URDF's joint map is alphabetical, not actuator order).
+  std::vector<std::string> names;
+  std::vector<double> limits;
+  if (urdf_) {
+    try {
+      const cemrl::Environment env(config.env);
+      names = env.robot().actuatedJoints();
+      for (const std::string& name : names) {
+        const auto joint = urdf_->getJoint(name);
+        if (!joint || !joint->limits || !(joint->limits->effort > 0)) {
+          throw std::runtime_error("joint '" + name + "' has no effort limit in the URDF");
+        }
+        limits.push_back(joint->limits->effort);
+      }
+      if (static_cast<int>(limits.size()) != act) {
+        throw std::runtime_error(std::to_string(limits.size()) + " actuated joints for " +
+                                 std::to_string(act) + " actions");
+      }
+    } catch (const std::exception& e) {
+      ROS_WARN("policy: %s: publishing no effort commands for '%s'", e.what(), path.c_str());
+      names.clear();
+      limits.clear();
+    }
+  }
+
+  std::unique_ptr<cemrl::CemrlModel> old;
+  {
+    std::lock_guard<std::mutex> lock(model_mutex_);
+    old = std::move(model_);
+    model_ = std::move(model);
+    obs_dim_ = obs;
+    action_dim_ = act;
+    num_classes_ = K;
+    latent_dim_ = D;
+    model_version_ = model_->version;
+    prior_z_ = prior_z;
+    obs_z_.resize(obs + D, 1);
+    joint_names_ = names;
+    effort_limits_ = limits;
+    effort_msg_.name = names;
+    effort_msg_.effort.assign(limits.size(), 0.0);
+  }
+  // `old` is freed here, outside the lock.
+}
+
+void PolicyNode::onTransition(const Transition::ConstPtr& msg) {
+  const ros::WallTime received = ros::WallTime::now();
+  std::lock_guard<std::mutex> lock(model_mutex_);
+  if (!model_) {
+    ++no_model_;
+    ROS_WARN_THROTTLE(10.0,
+                      "policy: no checkpoint loaded yet: no action for episode %u step "
+                      "%u (%lu so far)",
+                      msg->episode, msg->step, static_cast<unsigned long>(no_model_));
+    return;
+  }
+  std::string reason;
+  if (!transitionFromMsg(*msg, obs_dim_, action_dim_, input_, reason)) {
+    ++rejected_transitions_;
+    last_rejection_ = "transition: " + reason;
+    ROS_WARN_THROTTLE(5.0,
+                      "policy: rejected transition (episode %u step %u): %s; %lu rejected "
+                      "so far",
+                      msg->episode, msg->step, reason.c_str(),
+                      static_cast<unsigned long>(rejected_transitions_));
+    return;
+  }
+  const auto early = std::find_if(early_.begin(), early_.end(), [&](const EarlyBelief& b) {
+    return b.stamp == msg->header.stamp;
+  });
+  if (msg->done || msg->truncated) {
+    // Nothing follows the episode's last state, so nothing waits for an answer.
+    ++finals_;
+    if (early != early_.end()) early_.erase(early);
+    return;
+  }
+  if (early != early_.end()) {
+    const Eigen::VectorXf z = early->z;
+    early_.erase(early);
+    act(*msg, z, received);
+    return;
+  }
+  if (pending_.size() >= kMaxPending) {
+    // Can only happen when beliefs stopped and run() has not caught up.
+    actOnFallback(*pending_.front().msg, pending_.front().received);
+    pending_.pop_front();
+  }
+  pending_.push_back({msg, received});
+}
+
+void PolicyNode::onBelief(const TaskBelief::ConstPtr& msg) {
+  std::lock_guard<std::mutex> lock(model_mutex_);
+  if (!model_) return;  // counted with the transitions
+  std::string reason;
+  if (!beliefFromMsg(*msg, num_classes_, latent_dim_, z_, reason)) {
+    ++rejected_beliefs_;
+    last_rejection_ = "belief: " + reason;
+    ROS_WARN_THROTTLE(5.0,
+                      "policy: rejected belief (episode %u step %u): %s; %lu rejected so "
+                      "far",
+                      msg->episode, msg->step, reason.c_str(),
+                      static_cast<unsigned long>(rejected_beliefs_));
+    return;
+  }
+  have_last_z_ = true;
+  last_z_episode_ = msg->episode;
+  last_z_ = z_;
+  const auto pending = std::find_if(pending_.begin(), pending_.end(), [&](const Pending& p) {
+    return p.msg->header.stamp == msg->header.stamp;
+  });
+  if (pending != pending_.end()) {
+    const Pending p = *pending;
+    pending_.erase(pending);
+    act(*p.msg, z_, p.received);
+    return;
+  }
+  if (std::find(answered_without_.begin(), answered_without_.end(), msg->header.stamp) !=
+      answered_without_.end()) {
+    ++late_beliefs_;
+    return;
+  }
+  pushBounded(early_, EarlyBelief{msg->header.stamp, z_}, kMaxEarly);
+}
+
+void PolicyNode::expirePending(const ros::WallTime& now) {
+  std::lock_guard<std::mutex> lock(model_mutex_);
+  const ros::WallDuration timeout(belief_timeout_);
+  while (!pending_.empty() && now - pending_.front().received >= timeout) {
+    const Pending p = pending_.front();
+    pending_.pop_front();
+    actOnFallback(*p.msg, p.received);
+  }
+}
+
+void PolicyNode::actOnFallback(const Transition& t, const ros::WallTime& received) {
+  pushBounded(answered_without_, t.header.stamp, kMaxAnsweredWithout);
+  // At a reset marker the context is empty, so the prior is exactly the belief that
+  // did not come; a belief from another episode would be wrong.
+  const bool last = !t.reset && have_last_z_ && last_z_episode_ == t.episode;
+  ROS_WARN_THROTTLE(5.0,
+                    "policy: no belief for episode %u step %u within %.3f s: acting on "
+                    "the %s",
+                    t.episode, t.step, belief_timeout_, last ? "last belief" : "prior (class 0)");
+  if (last) {
+    ++on_last_belief_;
+    act(t, last_z_, received);
+  } else {
+    ++on_prior_;
+    act(t, prior_z_, received);
+  }
+}
+
+void PolicyNode::act(const Transition& t, const Eigen::VectorXf& z, const ros::WallTime& received) {
+  for (int i = 0; i < obs_dim_; ++i) obs_z_(i, 0) = static_cast<float>(t.next_state[i]);
+  obs_z_.block(obs_dim_, 0, latent_dim_, 1) = z;
+  const Eigen::MatrixXf& a = model_->sac().act(obs_z_, deterministic_, rng_);
+
+  action_msg_.header = t.header;
+  action_msg_.episode = t.episode;
+  action_msg_.step = t.step;
+  action_msg_.action.resize(static_cast<size_t>(action_dim_));
+  for (int i = 0; i < action_dim_; ++i) action_msg_.action[i] = a(i, 0);
+  action_msg_.model_version = model_version_;
+  action_pub_.publish(action_msg_);
+  ++actions_;
+
+  if (!effort_limits_.empty()) {
+    effort_msg_.header.stamp = t.header.stamp;
+    for (int i = 0; i < action_dim_; ++i) {
+      effort_msg_.effort[i] = action_msg_.action[i] * effort_limits_[i];
+    }
+    effort_pub_.publish(effort_msg_);
+    ++efforts_;
+  }
+
+  const double latency = (ros::WallTime::now() - received).toSec();
+  latency_sum_ += latency;
+  ++latency_count_;
+  latency_max_ = std::max(latency_max_, latency);
+}
+
+void PolicyNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
+  std::lock_guard<std::mutex> lock(model_mutex_);
+  // Levels from this period's counts: a cumulative ratio would hide an outage that
+  // begins after a long good run.
+  const uint64_t fallbacks = on_last_belief_ + on_prior_;
+  const uint64_t rejected = rejected_transitions_ + rejected_beliefs_;
+  const uint64_t period_actions = actions_ - diag_actions_;
+  const uint64_t period_fallbacks = fallbacks - diag_fallbacks_;
+  const uint64_t period_rejected = rejected - diag_rejected_;
+  diag_actions_ = actions_;
+  diag_fallbacks_ = fallbacks;
+  diag_rejected_ = rejected;
+  if (!model_) {
+    stat.summary(diagnostic_msgs::DiagnosticStatus::WARN,
+                 "no checkpoint loaded: publishing no actions");
+  } else if (period_fallbacks > 0) {
+    stat.summaryf(diagnostic_msgs::DiagnosticStatus::WARN,
+                  "%lu of %lu actions since the last report without their belief (late or "
+                  "missing)",
+                  static_cast<unsigned long>(period_fallbacks),
+                  static_cast<unsigned long>(period_actions));
+  } else if (period_rejected > 0) {
+    stat.summaryf(diagnostic_msgs::DiagnosticStatus::WARN,
+                  "%lu messages rejected since the last report",
+                  static_cast<unsigned long>(period_rejected));
+  } else {
+    stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "acting");
+  }
+  stat.add("actions", deterministic_ ? "deterministic" : "sampled");
+  stat.add("actions published", actions_);
+  stat.add("actions on the last belief (stale or missing)", on_last_belief_);
+  stat.add("actions on the prior (no belief)", on_prior_);
+  stat.add("late beliefs", late_beliefs_);
+  stat.add("final transitions (not answered)", finals_);
+  stat.add("transitions rejected", rejected_transitions_);
+  stat.add("beliefs rejected", rejected_beliefs_);
+  stat.add("last rejection", last_rejection_.empty() ? std::string("(none)") : last_rejection_);
+  stat.add("transitions without a model", no_model_);
+  stat.add("effort commands published", efforts_);
+  stat.add("effort commands",
+           effort_limits_.empty() ? "off (no robot_description or limits)" : "on");
+  reloader_->addDiagnostics(stat);
+  stat.add("latency mean (ms)",
+           latency_count_ > 0 ? 1e3 * latency_sum_ / static_cast<double>(latency_count_) : 0.0);
+  stat.add("latency max (ms)", 1e3 * latency_max_);
+  latency_sum_ = latency_max_ = 0.0;
+  latency_count_ = 0;
+}
+
+}  // namespace cemrl_ros
