@@ -3,7 +3,8 @@
 #   scripts/cemrl.sh demo   install packages, build, run the non-stationary cheetah
 #   scripts/cemrl.sh test   install packages, build, run every test (non-zero on failure)
 #   scripts/cemrl.sh build  install packages and build only
-#   scripts/cemrl.sh bench  build, then run the benchmarks in bench/
+#   scripts/cemrl.sh bench [CKPT]  build, run the benchmarks in bench/ (the full-graph
+#                           one only with a model.ckpt)
 # The catkin workspace lives in $CEMRL_WS (default: .ws/ in the clone, ignored by git),
 # with src/cemrl_ros linked to this repository.
 set -euo pipefail
@@ -98,6 +99,10 @@ case "$cmd" in
   bench)
     install_packages; build; ros_env
     "$ws/devel/lib/cemrl_ros/env_step_bench"
-    roslaunch "$repo/bench/lockstep_bench.launch" ;;
+    roslaunch "$repo/bench/lockstep_bench.launch"
+    # The full graph needs trained weights: scripts/cemrl.sh bench path/to/model.ckpt
+    if [ -n "${2:-}" ]; then
+      roslaunch "$repo/bench/graph_bench.launch" checkpoint:="$(realpath "$2")"
+    fi ;;
   *) sed -n '2,9p' "$0"; [ "$cmd" = help ] || exit 2 ;;
 esac
