@@ -47,6 +47,7 @@ class TrainerNode {
   void onTransition(const Transition::ConstPtr& msg, uint32_t source);
   void readBags();
   void trainLoop();
+  void runUpdate();
   void announce();
   bool onSave(SaveCheckpoint::Request& req, SaveCheckpoint::Response& res);
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
@@ -83,6 +84,7 @@ class TrainerNode {
 
   std::atomic<uint64_t> received_{0}, rejected_{0}, skipped_{0};
   std::atomic<int> updates_{0};
+  std::atomic<int> failed_updates_{0};
   std::atomic<uint64_t> env_steps_{0};
   std::atomic<double> last_update_seconds_{0.0};
   std::atomic<uint32_t> version_{0};

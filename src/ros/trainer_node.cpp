@@ -53,6 +53,8 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
   });
   ROS_INFO("trainer: %zu live topic(s), %zu bag(s), update every %d transitions, out %s",
            topics.size(), bags_.size(), transitions_per_update_, out_dir.c_str());
+  // A resumed run's checkpoint is there already: the other nodes can load it now.
+  if (trainer_->model().version > 0) announce();
   thread_ = std::thread(&TrainerNode::trainLoop, this);
 }
 
@@ -93,7 +95,12 @@ void TrainerNode::readBags() {
     const uint32_t source = static_cast<uint32_t>(1000 + i);
     try {
       rosbag::Bag bag(bags_[i], rosbag::bagmode::Read);
-      rosbag::View view(bag, rosbag::TopicQuery(bag_topic_));
+      // `rosbag record /transition` stores "/transition", record.launch "transition".
+      auto strip = [](const std::string& t) { return t.rfind('/', 0) == 0 ? t.substr(1) : t; };
+      const std::string wanted = strip(bag_topic_);
+      rosbag::View view(bag, [&](const rosbag::ConnectionInfo* c) {
+        return strip(c->topic) == wanted;
+      });
       if (view.size() == 0) {
         ROS_ERROR("trainer: bag '%s' has no messages on '%s'", bags_[i].c_str(), bag_topic_.c_str());
         continue;
@@ -112,6 +119,8 @@ void TrainerNode::readBags() {
       ROS_INFO("trainer: read %zu transitions from '%s'", count, bags_[i].c_str());
     } catch (const rosbag::BagException& e) {
       ROS_ERROR("trainer: cannot read bag '%s': %s", bags_[i].c_str(), e.what());
+    } catch (const std::exception& e) {  // e.g. a corrupt message inside a valid bag
+      ROS_ERROR("trainer: bag '%s' is damaged: %s", bags_[i].c_str(), e.what());
     }
   }
 }
@@ -125,6 +134,26 @@ void TrainerNode::announce() {
   info.train_time = trainer_->model().train_time;
   version_ = info.version;
   checkpoint_pub_.publish(info);
+}
+
+void TrainerNode::runUpdate() {
+  since_update_ = 0;
+  try {
+    const cemrl::EpochLog log = trainer_->update();
+    ++updates_;
+    last_update_seconds_ = log.epoch_seconds;
+    if (log.epoch % config_.train.checkpoint_every == 0) announce();
+    ROS_INFO("trainer: update %d | %lu env steps | elbo %.3f (%d steps) | q1 %.3f | alpha %.3f"
+             " | eval %.1f | %.1f s",
+             log.epoch, static_cast<unsigned long>(log.env_steps), log.reconstruction.train_loss,
+             log.reconstruction.steps, log.sac.q1_loss, log.sac.alpha,
+             log.eval_switch.mean_return, log.epoch_seconds);
+  } catch (const std::exception& e) {
+    // A failed update (no usable contexts yet, a full disk) must not end the node; the
+    // last checkpoint stays what the other nodes use.
+    ++failed_updates_;
+    ROS_ERROR("trainer: update failed (%s); keeping the last checkpoint", e.what());
+  }
 }
 
 void TrainerNode::trainLoop() {
@@ -148,23 +177,15 @@ void TrainerNode::trainLoop() {
         ++rejected_;
         ROS_WARN_THROTTLE(5.0, "trainer: buffer refused a transition: %s", ex.what());
       }
+      // Checked per transition, so that a whole bag is not a single update.
+      if (trainer_->buffer().size() >= min_transitions_ &&
+          since_update_ >= static_cast<uint64_t>(transitions_per_update_) &&
+          (max_updates_ == 0 || updates_ < max_updates_)) {
+        runUpdate();
+      }
     }
     batch.clear();
     env_steps_ = trainer_->model().env_steps;
-    const bool enough = trainer_->buffer().size() >= min_transitions_ &&
-                        since_update_ >= static_cast<uint64_t>(transitions_per_update_);
-    if (enough && (max_updates_ == 0 || updates_ < max_updates_)) {
-      const cemrl::EpochLog log = trainer_->update();
-      since_update_ = 0;
-      ++updates_;
-      last_update_seconds_ = log.epoch_seconds;
-      if (log.epoch % config_.train.checkpoint_every == 0) announce();
-      ROS_INFO("trainer: update %d | %lu env steps | elbo %.3f (%d steps) | q1 %.3f | alpha %.3f"
-               " | eval %.1f | %.1f s",
-               log.epoch, static_cast<unsigned long>(log.env_steps), log.reconstruction.train_loss,
-               log.reconstruction.steps, log.sac.q1_loss, log.sac.alpha,
-               log.eval_switch.mean_return, log.epoch_seconds);
-    }
     if (save_now) {
       std::string message;
       try {
@@ -227,6 +248,7 @@ void TrainerNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   stat.add("received transitions", received_.load());
   stat.add("rejected transitions", rejected_.load());
   stat.add("skipped (reset markers, diverged)", skipped_.load());
+  stat.add("failed updates", failed_updates_.load());
   stat.add("last update (s)", last_update_seconds_.load());
 }
 

@@ -37,7 +37,7 @@ bool ReconstructionTrainer::isValidationEpisode(uint64_t episode, double fractio
 bool ReconstructionTrainer::splitAvailable(const ReplayBuffer& buffer, bool validation) const {
   for (int i = 0; i < buffer.size(); ++i) {
     const int s = buffer.slot(i);
-    if (buffer.step(s) >= 2 &&
+    if (buffer.contextLength(s, 1) >= 1 &&
         isValidationEpisode(buffer.episode(s), config_.validation_fraction) == validation) {
       return true;
     }
