@@ -29,8 +29,7 @@ struct TransitionInput {
 // Copies a transition that fits `obs_dim` / `action_dim` into `out`; otherwise false
 // with a reason. Values must be finite after the conversion to float, since that is
 // what the encoder sees (1e39 is a finite double but an infinite float).
-// (A transition check shared by the inference and policy nodes; it would sit well in
-// msg_conversions.h next to actionFromMsg.)
+// Shared by the inference, policy and trainer nodes.
 bool transitionFromMsg(const Transition& msg, int obs_dim, int action_dim, TransitionInput& out,
                        std::string& reason);
 
