@@ -510,17 +510,28 @@ class GraphLockstep : public testing::Test {
         << "encoder_info did not report version " << version;
     EXPECT_TRUE(graph().waitUntil(
         [&](const Log& l) {
-          return !l.actions.empty() && l.actions.back()->model_version == version;
+          return !l.actions.empty() && l.actions.back()->model_version == version &&
+                 !l.beliefs.empty() && l.beliefs.back()->model_version == version;
         },
         kPatience))
-        << "the policy did not act with version " << version;
-    // From now on, everything carries the version.
-    const size_t from = graph().size();
-    const Log log = runFor(10);
+        << "the nodes did not answer with version " << version;
+    // Everything stamped after both first answers carries the version. The answers
+    // can overtake transitions still queued to this test, so the cut is by stamp,
+    // not by the count of transitions received.
+    ros::Time since;
+    {
+      const Log l = graph().log();
+      if (!l.actions.empty()) since = std::max(since, l.actions.back()->header.stamp);
+      if (!l.beliefs.empty()) since = std::max(since, l.beliefs.back()->header.stamp);
+    }
+    const Log log = runFor(20);
     const auto beliefs = beliefsByStamp(log);
     const auto actions = actionsByStamp(log);
-    for (size_t i = from; i < from + 10 && i < log.transitions.size(); ++i) {
+    int checked = 0;
+    for (size_t i = 0; i < log.transitions.size() && checked < 10; ++i) {
       const ros::Time& stamp = log.transitions[i]->header.stamp;
+      if (stamp <= since) continue;
+      ++checked;
       const auto b = beliefs.find(stamp);
       ASSERT_NE(b, beliefs.end()) << describe(*log.transitions[i]);
       EXPECT_EQ(b->second->model_version, version);
@@ -529,6 +540,7 @@ class GraphLockstep : public testing::Test {
         EXPECT_EQ(a->second->model_version, version);
       }
     }
+    EXPECT_EQ(checked, 10) << "too few transitions after the switch to version " << version;
   }
 };
 
