@@ -43,8 +43,8 @@
   <group ns="$(arg ns)">
     <node if="$(eval controller == 'gait')" pkg="cemrl_ros" type="gait_node" name="gait"
           output="$(arg output)" required="true"/>
-    <!-- Sampled actions (deterministic false) for exploration; both nodes wait for the
-         trainer's first checkpoint on `checkpoint`. -->
+    <!-- Sampled actions (deterministic false) for exploration, from the trainer's
+         untrained model at first (~initial_checkpoint), then from each update. -->
     <group if="$(eval controller == 'policy')">
       <node pkg="cemrl_ros" type="inference_node" name="inference" output="$(arg output)"
             required="true"/>
@@ -64,6 +64,8 @@
       <param name="transitions_per_update" value="$(arg transitions_per_update)"/>
       <param name="min_transitions" value="$(arg min_transitions)"/>
       <param name="max_updates" value="$(arg max_updates)"/>
+      <!-- The sampling policy needs a model before the first update: the untrained one. -->
+      <param name="initial_checkpoint" value="$(eval controller == 'policy')"/>
     </node>
   </group>
 </launch>

@@ -53,6 +53,12 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
   });
   ROS_INFO("trainer: %zu live topic(s), %zu bag(s), update every %d transitions, out %s",
            topics.size(), bags_.size(), transitions_per_update_, out_dir.c_str());
+  // A fresh run can publish its untrained model so that a sampling policy collects the
+  // first data with it (what cemrl_train's first epoch does); otherwise the policy has
+  // nothing to act on until the first update, which needs data it cannot collect.
+  if (trainer_->model().version == 0 && pnh_.param("initial_checkpoint", false)) {
+    trainer_->saveCheckpoint();
+  }
   // A resumed run's checkpoint is there already: the other nodes can load it now.
   if (trainer_->model().version > 0) announce();
   thread_ = std::thread(&TrainerNode::trainLoop, this);
