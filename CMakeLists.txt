@@ -93,7 +93,8 @@ install(DIRECTORY launch config models DESTINATION ${CATKIN_PACKAGE_SHARE_DESTIN
 # ---------------------------------------------------------------- tests
 if(CATKIN_ENABLE_TESTING)
   # One gtest binary per test/unit/<area>/test_<thing>.cpp, linked to the core only:
-  # the unit tests must run without a ROS master.
+  # the unit tests must run without a ROS master. Area `ros` tests the node library's
+  # master-free helpers and links it too.
   file(GLOB_RECURSE CEMRL_UNIT_TESTS CONFIGURE_DEPENDS test/unit/*/test_*.cpp)
   foreach(src ${CEMRL_UNIT_TESTS})
     get_filename_component(name ${src} NAME_WE)
@@ -102,6 +103,9 @@ if(CATKIN_ENABLE_TESTING)
     catkin_add_gtest(${area}_${name} ${src})
     target_include_directories(${area}_${name} PRIVATE ${urdfdom_INCLUDE_DIRS})
     target_link_libraries(${area}_${name} cemrl_core ${urdfdom_LIBRARIES} gtest_main)
+    if(area STREQUAL "ros")
+      target_link_libraries(${area}_${name} cemrl_ros)
+    endif()
   endforeach()
 
   # test/ros/<name>.test with a test/ros/<name>.cpp is a rostest driven by that gtest

@@ -5,6 +5,9 @@ env:
   robot: half_cheetah         # models/half_cheetah.xml
   episode_length: 800          # steps of 0.05 s, then truncated
   frame_skip: 5               # physics steps (0.01 s) per env step
+  # Released layout: 20 values with the torso's x. Left out (19 values): in 800-step
+  # episodes x reaches tens of metres, inputs the policy never saw while it was slower.
+  observe_forward_position: false
   ctrl_cost_weight: 0.05      # reward -= weight * sum(a^2)
   reset_noise:
     qpos: 0.1                 # qpos += U(-0.1, 0.1)

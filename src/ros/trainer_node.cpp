@@ -6,6 +6,7 @@
 #include <rosbag/view.h>
 
 #include "cemrl_ros/CheckpointInfo.h"
+#include "cemrl_ros/string_list_param.h"
 
 namespace cemrl_ros {
 
@@ -18,7 +19,7 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
   const char* home = std::getenv("HOME");
   const std::string out_dir =
       pnh_.param<std::string>("out_dir", std::string(home ? home : "/tmp") + "/.ros/cemrl_trainer");
-  bags_ = pnh_.param("bags", std::vector<std::string>{});
+  bags_ = stringListParam(pnh_, "bags", {});
   bag_topic_ = pnh_.param<std::string>("bag_topic", "transition");
   transitions_per_update_ = pnh_.param("transitions_per_update", 4000);
   min_transitions_ = pnh_.param("min_transitions", 1000);
@@ -39,7 +40,7 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
 
   checkpoint_pub_ = nh_.advertise<CheckpointInfo>("checkpoint", 1, true);
   save_srv_ = pnh_.advertiseService("save_checkpoint", &TrainerNode::onSave, this);
-  const auto topics = pnh_.param("transition_topics", std::vector<std::string>{"transition"});
+  const auto topics = stringListParam(pnh_, "transition_topics", {"transition"});
   for (size_t i = 0; i < topics.size(); ++i) {
     const uint32_t source = static_cast<uint32_t>(i + 1);
     subs_.push_back(nh_.subscribe<Transition>(

@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include <yaml-cpp/yaml.h>
 
@@ -36,6 +37,11 @@ struct TriggerConfig {
                                 TriggerConfig defaults);
 };
 
+// How the reset noise on qvel is drawn.
+enum class NoiseDistribution { Normal, Uniform };
+std::string toString(NoiseDistribution distribution);
+NoiseDistribution noiseDistributionFromString(const std::string& name);
+
 struct EnvConfig {
   std::string robot = "half_cheetah";
   // MJCF path, relative ones against the package root; empty: models/<robot>.xml.
@@ -43,8 +49,21 @@ struct EnvConfig {
   int episode_length = 800;  // steps, then the episode is truncated
   int frame_skip = 5;        // physics steps per env step
   double ctrl_cost_weight = 0.05;
+  // Reward terms on top of the task's and the control cost (cemrl.md section 6). The
+  // defaults add nothing (half_cheetah); walker2d, hopper and ant set them.
+  double direction_reward_weight = 1.0;  // direction tasks: weight * dir * v_x (ant: 10)
+  double alive_bonus = 0.0;              // added every step (walker2d, hopper, ant: 1)
+  double contact_cost_weight = 0.0;      // times clippedContactForceSquares (ant: 5e-4)
+  // Torso height range (m) of the robot's healthy-state check, [low, high]; empty: the
+  // robot's own (model_facts.md). Only for robots with a check (not half_cheetah).
+  std::vector<double> healthy_z_range;
+  // false: leave the torso's forward position (x, which grows without bound as the
+  // robot runs) out of the observation. The released layout has it; a policy then
+  // meets ever larger, unseen inputs exactly when it gets faster.
+  bool observe_forward_position = true;
   double reset_noise_qpos = 0.1;  // qpos += U(-c, c)
-  double reset_noise_qvel = 0.1;  // qvel += c * N(0, 1)
+  double reset_noise_qvel = 0.1;  // qvel += c * N(0, 1), or U(-c, c) with Uniform
+  NoiseDistribution reset_noise_qvel_distribution = NoiseDistribution::Normal;
   TaskSetConfig tasks;
   TriggerConfig trigger;
 

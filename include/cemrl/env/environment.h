@@ -15,13 +15,20 @@
 namespace cemrl {
 
 // A non-stationary MuJoCo task environment: the robot, the task sets, the trigger that
-// changes the task inside an episode, and the reward of cemrl.md section 6.
+// changes the task inside an episode, and the reward of cemrl.md section 6:
+//   velocity:  -|v_x - v_goal|            - ctrl_cost_weight * sum a^2
+//   direction: direction_reward_weight * dir * v_x - ctrl_cost_weight * sum a^2
+// plus alive_bonus and minus contact_cost_weight * clippedContactForceSquares, each
+// only when its weight is non-zero. An episode ends by the time limit (truncated), by
+// divergence (truncated, diverged) or, for robots with a healthy-state check
+// (walker2d, hopper, ant), by an unhealthy state after a step (done: a real terminal).
 class Environment {
  public:
   explicit Environment(const EnvConfig& config);
 
   const EnvConfig& config() const { return config_; }
-  int observationDim() const { return robot_->observationDim(); }
+  // The robot's observation, less the forward position when the config says so.
+  int observationDim() const { return static_cast<int>(observation_.size()); }
   int actionDim() const { return sim_.model()->nu; }
   double dt() const { return dt_; }
   const TaskSet& taskSet() const { return task_set_; }
@@ -62,7 +69,9 @@ class Environment {
   const MujocoSim& sim() const { return sim_; }
 
  private:
-  double taskReward(double velocity, double ctrl_cost) const;
+  double taskReward(double velocity, double sum_sq_action) const;
+  // The task's reward plus the robot's terms; computes contact forces when weighted.
+  double reward(double velocity, double sum_sq_action);
 
   EnvConfig config_;
   MujocoSim sim_;
@@ -78,6 +87,10 @@ class Environment {
   int clipped_ = 0;
   Task task_;
   std::optional<Task> pending_task_;
+  // robot_->observe() into robot_observation_, then observation_ without `dropped_`.
+  void observe();
+  Eigen::VectorXd robot_observation_;
+  int dropped_ = -1;
   Eigen::VectorXd observation_;
   Eigen::VectorXd ctrl_low_, ctrl_high_;
   Transition transition_;

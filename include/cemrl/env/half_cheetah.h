@@ -16,6 +16,7 @@ class HalfCheetah : public Robot {
   double forwardPosition(const MujocoSim& sim) const override;
   const std::vector<std::string>& actuatedJoints() const override { return actuated_; }
   std::string baseBody() const override { return "torso"; }
+  int forwardPositionIndex() const override { return static_cast<int>(observed_qpos_.size()); }
 
  private:
   std::vector<int> observed_qpos_;

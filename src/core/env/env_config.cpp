@@ -1,5 +1,6 @@
 #include "cemrl/env/env_config.h"
 
+#include <cmath>
 #include <cstdlib>
 #include <stdexcept>
 
@@ -26,6 +27,21 @@ TriggerMode triggerModeFromString(const std::string& name) {
                               "' (known: none, time, location, command)");
 }
 
+std::string toString(NoiseDistribution distribution) {
+  switch (distribution) {
+    case NoiseDistribution::Normal: return "normal";
+    case NoiseDistribution::Uniform: return "uniform";
+  }
+  throw std::logic_error("unhandled NoiseDistribution");
+}
+
+NoiseDistribution noiseDistributionFromString(const std::string& name) {
+  if (name == "normal") return NoiseDistribution::Normal;
+  if (name == "uniform") return NoiseDistribution::Uniform;
+  throw std::invalid_argument("unknown noise distribution '" + name +
+                              "' (known: normal, uniform)");
+}
+
 TriggerConfig TriggerConfig::fromYaml(const YAML::Node& node, const std::string& where,
                                       TriggerConfig c) {
   ConfigReader r(node, where);
@@ -46,10 +62,22 @@ EnvConfig EnvConfig::fromYaml(const YAML::Node& env) {
   c.episode_length = r.get("episode_length", c.episode_length);
   c.frame_skip = r.get("frame_skip", c.frame_skip);
   c.ctrl_cost_weight = r.get("ctrl_cost_weight", c.ctrl_cost_weight);
+  c.direction_reward_weight = r.get("direction_reward_weight", c.direction_reward_weight);
+  c.alive_bonus = r.get("alive_bonus", c.alive_bonus);
+  c.contact_cost_weight = r.get("contact_cost_weight", c.contact_cost_weight);
+  c.healthy_z_range = r.get("healthy_z_range", c.healthy_z_range);
+  c.observe_forward_position = r.get("observe_forward_position", c.observe_forward_position);
 
   ConfigReader noise(r.child("reset_noise"), "env.reset_noise");
   c.reset_noise_qpos = noise.get("qpos", c.reset_noise_qpos);
   c.reset_noise_qvel = noise.get("qvel", c.reset_noise_qvel);
+  try {
+    c.reset_noise_qvel_distribution = noiseDistributionFromString(
+        noise.get("qvel_distribution", toString(c.reset_noise_qvel_distribution)));
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("config env.reset_noise.qvel_distribution: ") +
+                                e.what());
+  }
   noise.finish();
 
   ConfigReader tasks(r.child("tasks"), "env.tasks");
@@ -75,6 +103,19 @@ void EnvConfig::validate() const {
   if (episode_length < 1) fail("episode_length must be >= 1");
   if (frame_skip < 1) fail("frame_skip must be >= 1");
   if (!(ctrl_cost_weight >= 0)) fail("ctrl_cost_weight must be >= 0");
+  if (!std::isfinite(ctrl_cost_weight)) fail("ctrl_cost_weight must be finite");
+  if (!std::isfinite(direction_reward_weight) || !(direction_reward_weight > 0)) {
+    fail("direction_reward_weight must be finite and > 0");
+  }
+  if (!std::isfinite(alive_bonus)) fail("alive_bonus must be finite");
+  if (!std::isfinite(contact_cost_weight) || !(contact_cost_weight >= 0)) {
+    fail("contact_cost_weight must be finite and >= 0");
+  }
+  if (!healthy_z_range.empty() &&
+      (healthy_z_range.size() != 2 || std::isnan(healthy_z_range[0]) ||
+       std::isnan(healthy_z_range[1]) || !(healthy_z_range[0] < healthy_z_range[1]))) {
+    fail("healthy_z_range must be [low, high] with low < high (or absent)");
+  }
   if (!(reset_noise_qpos >= 0) || !(reset_noise_qvel >= 0)) fail("reset_noise must be >= 0");
   if (tasks.family == TaskFamily::GoalVelocity && !(tasks.low <= tasks.high)) {
     fail("tasks.low must be <= tasks.high");

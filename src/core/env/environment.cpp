@@ -14,13 +14,24 @@ Environment::Environment(const EnvConfig& config)
       trigger_(config.trigger),
       dt_(config.frame_skip * sim_.timestep()) {
   const mjModel* m = sim_.model();
-  observation_.resize(robot_->observationDim());
+  robot_observation_.resize(robot_->observationDim());
+  if (!config.observe_forward_position) {
+    dropped_ = robot_->forwardPositionIndex();
+    if (dropped_ < 0) {
+      throw std::invalid_argument("env.observe_forward_position: false: robot '" + config.robot +
+                                  "' has no forward position in its observation");
+    }
+  }
+  observation_.resize(robot_->observationDim() - (dropped_ >= 0 ? 1 : 0));
   ctrl_low_.resize(m->nu);
   ctrl_high_.resize(m->nu);
   for (int i = 0; i < m->nu; ++i) {
     const bool limited = m->actuator_ctrllimited[i];
     ctrl_low_[i] = limited ? m->actuator_ctrlrange[2 * i] : -1.0;
     ctrl_high_[i] = limited ? m->actuator_ctrlrange[2 * i + 1] : 1.0;
+  }
+  if (!config.healthy_z_range.empty()) {
+    robot_->setHealthyZRange(config.healthy_z_range[0], config.healthy_z_range[1]);
   }
   transition_.state = Eigen::VectorXd::Zero(observationDim());
   transition_.next_state = Eigen::VectorXd::Zero(observationDim());
@@ -64,11 +75,21 @@ const Transition& Environment::reset(uint64_t seed, const std::optional<Task>& t
   sim_.resetData();
   std::uniform_real_distribution<double> pos_noise(-config_.reset_noise_qpos,
                                                    config_.reset_noise_qpos);
-  std::normal_distribution<double> vel_noise(0.0, 1.0);
   for (int i = 0; i < m->nq; ++i) d->qpos[i] = m->qpos0[i] + pos_noise(rng_);
-  for (int i = 0; i < m->nv; ++i) d->qvel[i] = config_.reset_noise_qvel * vel_noise(rng_);
+  if (config_.reset_noise_qvel_distribution == NoiseDistribution::Uniform) {
+    std::uniform_real_distribution<double> vel_noise(-config_.reset_noise_qvel,
+                                                     config_.reset_noise_qvel);
+    for (int i = 0; i < m->nv; ++i) d->qvel[i] = vel_noise(rng_);
+  } else {
+    std::normal_distribution<double> vel_noise(0.0, 1.0);
+    for (int i = 0; i < m->nv; ++i) d->qvel[i] = config_.reset_noise_qvel * vel_noise(rng_);
+  }
+  // The noise leaves free-joint quaternions (ant) off unit length; MuJoCo would
+  // normalise them in the first step anyway. No-op for models without free or ball
+  // joints (half_cheetah, walker2d, hopper).
+  mj_normalizeQuat(m, d->qpos);
   sim_.forward();
-  robot_->observe(sim_, observation_);
+  observe();
 
   // One tick of sim time for the reset itself keeps every stamp unique and increasing.
   clock_ += dt_;
@@ -138,16 +159,18 @@ const Transition& Environment::step(const Eigen::Ref<const Eigen::VectorXd>& act
     return t;
   }
 
-  robot_->observe(sim_, observation_);
+  observe();
   const double x_after = robot_->forwardPosition(sim_);
   t.next_state = observation_;
   t.forward_position = x_after;
   t.forward_velocity = (x_after - x_before) / dt_;
-  t.reward = taskReward(t.forward_velocity, t.action.squaredNorm());
-  t.done = false;
+  t.reward = reward(t.forward_velocity, t.action.squaredNorm());
+  // An unhealthy state is a real terminal of the MDP (done), unlike the time limit.
+  // Both can hold on the same step.
+  t.done = !robot_->healthy(sim_);
   t.diverged = false;
   t.truncated = t.step >= config_.episode_length;
-  episode_over_ = t.truncated;
+  episode_over_ = t.done || t.truncated;
 
   if (!episode_over_ && trigger_.update(x_after, rng_)) {
     task_ = task_set_.draw(split_, rng_, task_.index);
@@ -165,9 +188,33 @@ double Environment::taskReward(double velocity, double sum_sq_action) const {
   const double param = task_.params[0];
   switch (task_.family) {
     case TaskFamily::GoalVelocity: return -std::abs(velocity - param) - ctrl_cost;
-    case TaskFamily::GoalDirection: return param * velocity - ctrl_cost;
+    case TaskFamily::GoalDirection:
+      // A weight of 1 (the default) leaves param * velocity bit for bit as it was.
+      return config_.direction_reward_weight * param * velocity - ctrl_cost;
   }
   throw std::logic_error("unhandled TaskFamily");
+}
+
+void Environment::observe() {
+  robot_->observe(sim_, robot_observation_);
+  if (dropped_ < 0) {
+    observation_ = robot_observation_;
+    return;
+  }
+  const Eigen::Index n = robot_observation_.size();
+  observation_.head(dropped_) = robot_observation_.head(dropped_);
+  observation_.tail(n - dropped_ - 1) = robot_observation_.tail(n - dropped_ - 1);
+}
+
+double Environment::reward(double velocity, double sum_sq_action) {
+  double r = taskReward(velocity, sum_sq_action);
+  // Terms with a zero weight are skipped, not added as 0, so that the half-cheetah's
+  // rewards stay bit for bit what they were (and no contact forces are computed).
+  if (config_.alive_bonus != 0.0) r += config_.alive_bonus;
+  if (config_.contact_cost_weight != 0.0) {
+    r -= config_.contact_cost_weight * clippedContactForceSquares(sim_);
+  }
+  return r;
 }
 
 }  // namespace cemrl

@@ -18,11 +18,13 @@ TEST(EnvConfig, ShippedConfigsLoadAndBuildAnEnvironment) {
     const std::string path = packageDir() + "/config/" + name + ".yaml";
     const EnvConfig c = EnvConfig::fromYaml(loadYamlFile(path)["env"]);
     Environment env(c);
-    EXPECT_EQ(env.observationDim(), 20) << name;
+    // 20 in the released layout; 19 without the torso's x (observe_forward_position).
+    EXPECT_EQ(env.observationDim(), c.observe_forward_position ? 20 : 19) << name;
   }
   const EnvConfig ns = EnvConfig::fromYaml(
       loadYamlFile(packageDir() + "/config/cheetah_non_stationary_vel.yaml")["env"]);
   EXPECT_EQ(ns.episode_length, 800);
+  EXPECT_FALSE(ns.observe_forward_position) << "the shipped weights were trained without x";
   EXPECT_EQ(ns.trigger.mode, TriggerMode::Location);
   EXPECT_DOUBLE_EQ(ns.tasks.low, 0.5);
   const EnvConfig st = EnvConfig::fromYaml(

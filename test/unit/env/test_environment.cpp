@@ -1,5 +1,6 @@
 // Environment: determinism, observation and reward against MuJoCo itself, frame skip,
 // action handling, divergence, monotonic time.
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -76,6 +77,27 @@ TEST(Environment, ObservationIsQposWithoutRootxTorsoPositionQvel) {
   for (int i = 0; i < 8; ++i) EXPECT_EQ(t.next_state[i], d->qpos[i + 1]) << "qpos " << i + 1;
   for (int i = 0; i < 3; ++i) EXPECT_EQ(t.next_state[8 + i], d->xpos[3 * torso + i]);
   for (int i = 0; i < 9; ++i) EXPECT_EQ(t.next_state[11 + i], d->qvel[i]) << "qvel " << i;
+}
+
+TEST(Environment, ForwardPositionCanBeLeftOutOfTheObservation) {
+  EnvConfig c = velocityConfig();
+  Environment full(c);
+  c.observe_forward_position = false;
+  Environment without(c);
+  ASSERT_EQ(without.observationDim(), 19);
+  double moved = 0;
+  for (int step = 0; step < 30; ++step) {
+    const Transition& a = step == 0 ? full.reset(7) : full.step(testAction(6, step));
+    const Transition& b = step == 0 ? without.reset(7) : without.step(testAction(6, step));
+    ASSERT_EQ(b.next_state.size(), 19);
+    // Everything but index 8 (torso x), in the same order; the rest is untouched.
+    EXPECT_EQ(b.next_state.head(8), a.next_state.head(8)) << "step " << step;
+    EXPECT_EQ(b.next_state.tail(11), a.next_state.tail(11)) << "step " << step;
+    EXPECT_EQ(b.reward, a.reward) << "step " << step;
+    EXPECT_EQ(b.forward_position, a.forward_position) << "step " << step;
+    moved = std::max(moved, std::abs(a.next_state[8] - a.state[8]));
+  }
+  EXPECT_GT(moved, 1e-3) << "the test needs a robot whose x changes";
 }
 
 TEST(Environment, StepIsFiveRawMujocoStepsAndRewardMatchesHandComputation) {
