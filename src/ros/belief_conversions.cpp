@@ -48,7 +48,7 @@ bool beliefFromMsg(const TaskBelief& msg, int num_classes, int latent_dim, Eigen
     reason = sizeError("class_means", msg.class_means.size(), kd);
   } else if (static_cast<int>(msg.class_variances.size()) != kd) {
     reason = sizeError("class_variances", msg.class_variances.size(), kd);
-  } else if (static_cast<int>(msg.most_likely_class) >= num_classes) {
+  } else if (msg.most_likely_class >= static_cast<uint32_t>(num_classes)) {
     reason = "most_likely_class " + std::to_string(msg.most_likely_class) + " out of range";
   } else {
     const Eigen::Map<const Eigen::VectorXf> in(msg.z.data(), latent_dim);

@@ -1,5 +1,8 @@
 #include "cemrl_ros/transition_source.h"
 
+#include <limits>
+#include <string>
+
 #include "cemrl_ros/belief_conversions.h"
 
 namespace cemrl_ros {
@@ -17,6 +20,10 @@ EntryStatus toBufferEntry(const Transition& msg, int obs_dim, int action_dim, ui
   if (!transitionFromMsg(msg, obs_dim, action_dim, input, reason)) return EntryStatus::Rejected;
   if (msg.step < 1) {
     reason = "transition with step 0 without a reset marker";
+    return EntryStatus::Rejected;
+  }
+  if (msg.step > static_cast<uint32_t>(std::numeric_limits<int>::max())) {
+    reason = "step " + std::to_string(msg.step) + " out of range";
     return EntryStatus::Rejected;
   }
   out.episode = episode_key;

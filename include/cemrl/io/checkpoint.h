@@ -93,6 +93,17 @@ class Checkpoint {
   // read or fails any check listed above. Needs memory for about twice the file size.
   static Checkpoint load(const std::string& path);
 
+  // Removes the temporary files "<path>.tmp.<pid>" that save() left behind when the
+  // process that wrote them died before the rename (kill -9, power loss): those whose pid
+  // is not a live process on this host, and this process's own (call it before, not
+  // during, this process's saves to `path`). A live writer's temporary is kept, so that
+  // it may run next to other processes saving to the same path. Only regular files with
+  // exactly that name are touched; `path` itself never. Best effort: returns how many
+  // were removed, ignores a missing or unreadable directory. (A writer in another pid
+  // namespace sharing the directory looks dead; its save then fails cleanly, with the
+  // old file intact.)
+  static std::size_t removeStaleTemporaries(const std::string& path);
+
   // Where this checkpoint was loaded from ("" if built in memory); used in messages.
   const std::string& source() const { return source_; }
 

@@ -267,6 +267,8 @@ void ReplayBuffer::deserialize(const std::vector<uint8_t>& bytes) {
         tmp.next_[i] >= capacity_) {
       throw std::runtime_error("replay buffer snapshot is corrupted (links)");
     }
+    // add() stores steps >= 1 only; contexts compute step - 1.
+    if (tmp.step_[i] < 1) throw std::runtime_error("replay buffer snapshot is corrupted (steps)");
   }
   if (r.pos != bytes.size()) throw std::runtime_error("replay buffer snapshot has trailing bytes");
   tmp.size_ = size;

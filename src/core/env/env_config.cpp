@@ -120,7 +120,12 @@ void EnvConfig::validate() const {
   if (tasks.family == TaskFamily::GoalVelocity && !(tasks.low <= tasks.high)) {
     fail("tasks.low must be <= tasks.high");
   }
-  if (tasks.num_train < 1 || tasks.num_test < 1) fail("tasks.num_train/num_test must be >= 1");
+  // Every task of both sets is drawn when the environment is built.
+  constexpr int kMaxTasks = 1000000;
+  if (tasks.num_train < 1 || tasks.num_test < 1 || tasks.num_train > kMaxTasks ||
+      tasks.num_test > kMaxTasks) {
+    fail("tasks.num_train/num_test must be in [1, " + std::to_string(kMaxTasks) + "]");
+  }
   if (trigger.min_interval_steps < 1 || trigger.max_interval_steps < trigger.min_interval_steps) {
     fail("trigger needs 1 <= min_interval_steps <= max_interval_steps");
   }

@@ -1,6 +1,8 @@
 #include "cemrl/io/checkpoint.h"
 
+#include <dirent.h>
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -421,6 +423,41 @@ void Checkpoint::save(const std::string& path) const {
     throw std::runtime_error(fail + e.what());
   }
   syncDirectoryOf(path);
+}
+
+// ---------------------------------------------------------------- stale temporaries
+
+std::size_t Checkpoint::removeStaleTemporaries(const std::string& path) {
+  const std::size_t slash = path.find_last_of('/');
+  const std::string dir =
+      slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
+  const std::string prefix = (slash == std::string::npos ? path : path.substr(slash + 1)) + ".tmp.";
+  DIR* d = ::opendir(dir.c_str());
+  if (d == nullptr) return 0;
+  std::vector<std::string> stale;
+  while (const dirent* entry = ::readdir(d)) {
+    const std::string name = entry->d_name;
+    if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) continue;
+    const std::string digits = name.substr(prefix.size());
+    // save() writes the pid in decimal, without sign or leading zeros.
+    if (digits.size() > 9 || digits[0] == '0' ||
+        !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+      continue;
+    }
+    const auto pid = static_cast<pid_t>(std::stol(digits));
+    // kill(pid, 0): 0 or EPERM means a process with that pid exists.
+    if (pid != ::getpid() && (::kill(pid, 0) == 0 || errno == EPERM)) continue;
+    stale.push_back(name);
+  }
+  ::closedir(d);
+  std::size_t removed = 0;
+  for (const std::string& name : stale) {
+    const std::string file = (dir == "/" ? "" : dir) + "/" + name;
+    struct stat st {};
+    if (::lstat(file.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) continue;
+    if (::unlink(file.c_str()) == 0) ++removed;
+  }
+  return removed;
 }
 
 // ---------------------------------------------------------------- load

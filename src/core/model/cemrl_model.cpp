@@ -53,12 +53,16 @@ void CemrlModel::write(Checkpoint& ckpt, bool with_optimizers) const {
 
 std::unique_ptr<CemrlModel> CemrlModel::read(const Checkpoint& ckpt, bool with_optimizers) {
   CemrlConfig config;
+  std::unique_ptr<CemrlModel> model;
   try {
     config = CemrlConfig::fromText(ckpt.text("config"));
+    // The networks check what the config reader does not (e.g. encoder.prior_std > 0).
+    model = std::make_unique<CemrlModel>(config);
   } catch (const std::invalid_argument& e) {
     throw std::runtime_error("checkpoint '" + ckpt.source() + "': stored config: " + e.what());
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error("checkpoint '" + ckpt.source() + "': stored config: " + e.what());
   }
-  auto model = std::make_unique<CemrlModel>(config);
   model->version = static_cast<uint32_t>(ckpt.integer("meta.version"));
   model->env_steps = static_cast<uint64_t>(ckpt.integer("meta.env_steps"));
   model->train_time = ckpt.real("meta.train_time");

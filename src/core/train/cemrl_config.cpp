@@ -10,10 +10,29 @@ namespace cemrl {
 
 namespace {
 
+// Upper bounds on every size that allocates. CemrlModel::read builds the networks of the
+// config stored in a checkpoint before it checks a single tensor, so without them a
+// crafted or corrupted file could ask for any amount of memory, or overflow the int
+// arithmetic of the layer sizes (num_classes * latent_dim). Far above any CEMRL setting.
+constexpr int kMaxWidth = 1024;
+constexpr int kMaxLayers = 8;
+constexpr int kMaxClasses = 64;
+constexpr int kMaxLatent = 64;
+constexpr int kMaxContext = 1000;
+constexpr int kMaxBatch = 65536;
+constexpr int kMaxBufferCapacity = 100000000;
+
 std::vector<int> widths(ConfigReader& r, const std::string& key, const std::vector<int>& fallback) {
   std::vector<int> w = r.get(key, fallback);
+  if (w.size() > static_cast<size_t>(kMaxLayers)) {
+    throw std::invalid_argument("config: " + key + " has more than " + std::to_string(kMaxLayers) +
+                                " layers");
+  }
   for (int v : w) {
-    if (v < 1) throw std::invalid_argument("config: " + key + " widths must be >= 1");
+    if (v < 1 || v > kMaxWidth) {
+      throw std::invalid_argument("config: " + key + " widths must be in [1, " +
+                                  std::to_string(kMaxWidth) + "]");
+    }
   }
   return w;
 }
@@ -42,9 +61,12 @@ CemrlConfig CemrlConfig::fromYaml(const YAML::Node& root) {
   c.encoder.variance_floor = enc.get("variance_floor", c.encoder.variance_floor);
   enc.finish();
   c.encoder.input_dim = 2 * obs + act + 1;
-  require(c.encoder.num_classes >= 1 && c.encoder.latent_dim >= 1 &&
-              c.encoder.context_length >= 1,
-          "encoder num_classes, latent_dim and context_length must be >= 1");
+  require(c.encoder.num_classes >= 1 && c.encoder.num_classes <= kMaxClasses &&
+              c.encoder.latent_dim >= 1 && c.encoder.latent_dim <= kMaxLatent &&
+              c.encoder.context_length >= 1 && c.encoder.context_length <= kMaxContext,
+          "encoder num_classes in [1, " + std::to_string(kMaxClasses) + "], latent_dim in [1, " +
+              std::to_string(kMaxLatent) + "], context_length in [1, " +
+              std::to_string(kMaxContext) + "]");
 
   ConfigReader dec(top.child("decoder"), "decoder");
   c.decoder.hidden = widths(dec, "hidden", c.decoder.hidden);
@@ -69,8 +91,8 @@ CemrlConfig CemrlConfig::fromYaml(const YAML::Node& root) {
   rc.reweight_interval = rec.get("reweight_interval", rc.reweight_interval);
   rc.adaptive_weights = rec.get("adaptive_weights", rc.adaptive_weights);
   rec.finish();
-  require(rc.lr > 0 && rc.batch_size >= 1 && rc.max_steps >= 0 && rc.eval_interval >= 1 &&
-              rc.reweight_interval >= 1 && rc.validation_fraction >= 0 &&
+  require(rc.lr > 0 && rc.batch_size >= 1 && rc.batch_size <= kMaxBatch && rc.max_steps >= 0 &&
+              rc.eval_interval >= 1 && rc.reweight_interval >= 1 && rc.validation_fraction >= 0 &&
               rc.validation_fraction < 1,
           "reconstruction: lr > 0, batch_size >= 1, intervals >= 1, validation_fraction in [0, 1)");
 
@@ -103,9 +125,9 @@ CemrlConfig CemrlConfig::fromYaml(const YAML::Node& root) {
   t.checkpoint_every = tr.get("checkpoint_every", t.checkpoint_every);
   t.snapshot_buffer = tr.get("snapshot_buffer", t.snapshot_buffer);
   tr.finish();
-  require(t.epochs >= 0 && t.buffer_capacity >= 1 && t.collect_episodes >= 0 &&
-              t.collect_steps >= 0 && t.sac_steps >= 0 && t.sac_batch_size >= 1 &&
-              t.checkpoint_every >= 1,
+  require(t.epochs >= 0 && t.buffer_capacity >= 1 && t.buffer_capacity <= kMaxBufferCapacity &&
+              t.collect_episodes >= 0 && t.collect_steps >= 0 && t.sac_steps >= 0 &&
+              t.sac_batch_size >= 1 && t.sac_batch_size <= kMaxBatch && t.checkpoint_every >= 1,
           "train: counts must be >= 0 (buffer_capacity, sac_batch_size, checkpoint_every >= 1)");
   c.sac.seed = t.seed;
 

@@ -42,6 +42,11 @@ CemrlTrainer::CemrlTrainer(const CemrlConfig& config, std::string out_dir)
       config.reconstruction, model_->encoder(), model_->decoder());
   batch_.resize(config.sac, config.train.sac_batch_size);
   fs::create_directories(out_dir_);
+  // A run killed while saving leaves "<file>.tmp.<pid>" behind: clear those of dead
+  // writers before this run writes (a live writer's are kept).
+  for (const char* f : {kCheckpoint, kModel, kBuffer}) {
+    Checkpoint::removeStaleTemporaries(out_dir_ + "/" + f);
+  }
   std::ofstream(out_dir_ + "/config.yaml") << config.yaml << "\n";
 }
 
