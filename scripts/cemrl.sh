@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # One entry point for users and CI. On a fresh Debian 12 machine, as root:
 #   scripts/cemrl.sh demo   install packages, build, run the non-stationary cheetah
-#   scripts/cemrl.sh test   install packages, build, run every test (non-zero on failure)
+#   scripts/cemrl.sh test   install packages, build, run every test and the fuzzers
+#                           (non-zero on failure)
 #   scripts/cemrl.sh build  install packages and build only
-#   scripts/cemrl.sh bench [CKPT]  build, run the benchmarks in bench/ (the full-graph
-#                           one only with a model.ckpt)
+#   scripts/cemrl.sh bench [CKPT]  build, run the benchmarks in bench/ (the full graph on
+#                           the shipped weights or on CKPT)
 # The catkin workspace lives in $CEMRL_WS (default: .ws/ in the clone, ignored by git),
 # with src/cemrl_ros linked to this repository.
 set -euo pipefail
@@ -91,7 +92,12 @@ run_tests() {
 cmd=${1:-help}
 case "$cmd" in
   build) install_packages; build ;;
-  test) install_packages; build; ros_env; run_tests ;;
+  test)
+    install_packages; build; ros_env; run_tests
+    # Every reader of outside data, fuzzed for a bounded time (FUZZ_SECONDS per target,
+    # 20 by default; 0 replays the corpus and the crash regressions only).
+    log "fuzzing (scripts/fuzz.sh)"
+    CEMRL_WS=$ws "$repo/scripts/fuzz.sh" ;;
   demo)
     install_packages; build; ros_env; shift
     log "roslaunch cemrl_ros cheetah_nonstationary.launch $* (Ctrl-C stops)"
@@ -100,9 +106,8 @@ case "$cmd" in
     install_packages; build; ros_env
     "$ws/devel/lib/cemrl_ros/env_step_bench"
     roslaunch "$repo/bench/lockstep_bench.launch"
-    # The full graph needs trained weights: scripts/cemrl.sh bench path/to/model.ckpt
-    if [ -n "${2:-}" ]; then
-      roslaunch "$repo/bench/graph_bench.launch" checkpoint:="$(realpath "$2")"
-    fi ;;
-  *) sed -n '2,9p' "$0"; [ "$cmd" = help ] || exit 2 ;;
+    # The full graph on the shipped weights, or on another model.ckpt given here.
+    roslaunch "$repo/bench/graph_bench.launch" \
+      checkpoint:="$(realpath "${2:-$repo/weights/cheetah_non_stationary_vel/model.ckpt}")" ;;
+  *) sed -n '2,10p' "$0"; [ "$cmd" = help ] || exit 2 ;;
 esac

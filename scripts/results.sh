@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# Numbers and figures of docs/results.md for one trained model, from the package's own
+# tools (run after scripts/cemrl.sh build):
+#   scripts/results.sh RUN_DIR OUT_DIR [REFERENCE] [EPISODES]
+# RUN_DIR   a cemrl_train output or weights/<name>: model.ckpt, progress.csv
+# REFERENCE released-CEMRL curve for plot_training.py (e.g. cheetah-non-stationary-vel)
+# EPISODES  evaluation episodes on test tasks, with and without task switches (10)
+# Writes into OUT_DIR: eval_{switch,fixed}.txt/.csv (cemrl_eval), learning_curve.png,
+# {switch,fixed}_encoding.png + .txt (z against the true goal, Spearman rho), and, from
+# a bag recorded through the ROS graph in real time (45 s, task switches by time),
+# graph.bag, graph_velocity.png and graph_belief.png.
+set -euo pipefail
+export PATH=/usr/bin:/bin:/usr/sbin:/sbin:${PATH}
+export ROS_HOSTNAME=${ROS_HOSTNAME:-localhost}
+
+repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+ws=${CEMRL_WS:-$repo/.ws}
+run=$(realpath "${1:?usage: results.sh RUN_DIR OUT_DIR [REFERENCE] [EPISODES]}")
+out=${2:?usage: results.sh RUN_DIR OUT_DIR [REFERENCE] [EPISODES]}
+reference=${3:-}
+episodes=${4:-10}
+mkdir -p "$out"
+out=$(realpath "$out")
+bin=$ws/devel/lib/cemrl_ros
+[ -x "$bin/cemrl_eval" ] || { echo "no $bin/cemrl_eval: run scripts/cemrl.sh build first" >&2; exit 1; }
+[ -f "$run/model.ckpt" ] || { echo "no $run/model.ckpt" >&2; exit 1; }
+
+"$bin/cemrl_eval" --checkpoint "$run/model.ckpt" --episodes "$episodes" \
+  --trace "$out/eval_switch.csv" | tee "$out/eval_switch.txt"
+"$bin/cemrl_eval" --checkpoint "$run/model.ckpt" --episodes "$episodes" --no-switch \
+  --trace "$out/eval_fixed.csv" | tee "$out/eval_fixed.txt"
+for kind in switch fixed; do
+  python3 "$repo/scripts/plot_encoding.py" "$out/eval_$kind.csv" --out-prefix "$out/$kind" \
+    --title "encodings, test tasks ($kind)" | tee "$out/${kind}_encoding.txt"
+done
+if [ -f "$run/progress.csv" ]; then
+  python3 "$repo/scripts/plot_training.py" "$run/progress.csv" --out "$out/learning_curve.png" \
+    ${reference:+--reference "$reference"}
+fi
+
+# The same model through the node graph, as the demo runs it.
+set +u
+# shellcheck disable=SC1091
+source "$ws/devel/setup.bash"
+set -u
+export ROS_HOME=${ROS_HOME:-$out/ros_home}
+rm -f "$out/graph.bag"
+timeout -s INT 50 roslaunch cemrl_ros cheetah_nonstationary.launch \
+  checkpoint:="$run/model.ckpt" status_period:=5 >"$out/graph_launch.log" 2>&1 &
+launch=$!
+sleep 3
+timeout -s INT 45 rosbag record -O "$out/graph.bag" transition belief >/dev/null 2>&1 || true
+kill -INT "$launch" 2>/dev/null || true
+wait "$launch" 2>/dev/null || true
+python3 "$repo/scripts/plot_bag.py" "$out/graph.bag" --out-prefix "$out/graph"
