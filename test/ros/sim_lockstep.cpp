@@ -26,7 +26,7 @@ using cemrl_ros::Action;
 using cemrl_ros::Transition;
 using Actions = std::vector<double>;
 
-constexpr size_t kStateDim = 20;   // half-cheetah observation
+constexpr size_t kStateDim = 19;   // half-cheetah observation without torso x (the config)
 constexpr size_t kActionDim = 6;   // half-cheetah actuators
 constexpr double kDt = 0.05;       // frame_skip 5 x MuJoCo timestep 0.01 s
 // How long anything the sim does promptly may take on a loaded machine.
