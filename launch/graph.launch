@@ -18,6 +18,7 @@
   <arg name="seed" default="0" doc="sim: seed of episode k is seed + k"/>
   <arg name="task_split" default="test" doc="sim: draw tasks from the train or test task set"/>
   <arg name="trigger" default="" doc="sim: override the config's trigger mode: none, time, location, command (empty: keep)"/>
+  <arg name="episode_length" default="" doc="sim: override the config's episode length in steps (empty: keep)"/>
   <arg name="use_sim_time" default="false" doc="publish /clock and stamp with simulated time"/>
   <arg name="status_period" default="1.0" doc="sim: seconds between status lines in the log (0: none)"/>
   <arg name="output" default="screen" doc="where the nodes log: screen or log"/>
@@ -32,6 +33,7 @@
     <arg name="seed" value="$(arg seed)"/>
     <arg name="task_split" value="$(arg task_split)"/>
     <arg name="trigger" value="$(arg trigger)"/>
+    <arg name="episode_length" value="$(arg episode_length)"/>
     <arg name="status_period" value="$(arg status_period)"/>
     <arg name="output" value="$(arg output)"/>
   </include>

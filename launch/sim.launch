@@ -11,6 +11,7 @@
   <arg name="seed" default="0" doc="seed of episode k is seed + k (reset noise, triggers, task draws)"/>
   <arg name="task_split" default="test" doc="draw tasks from the train or test task set"/>
   <arg name="trigger" default="" doc="override the config's trigger mode: none, time, location, command (empty: keep)"/>
+  <arg name="episode_length" default="" doc="override the config's episode length in steps of 0.05 s (empty: keep)"/>
   <arg name="status_period" default="1.0" doc="seconds between status lines in the log (0: none)"/>
   <arg name="output" default="screen" doc="where the nodes log: screen or log"/>
 
@@ -21,6 +22,7 @@
       <rosparam command="load" file="$(arg config)"/>
       <param name="env/robot" value="$(arg robot)"/>
       <param if="$(eval trigger != '')" name="env/trigger/mode" value="$(arg trigger)"/>
+      <param if="$(eval episode_length != '')" name="env/episode_length" type="int" value="$(arg episode_length)"/>
       <param name="mode" value="$(arg mode)"/>
       <param name="rate" value="$(arg rate)"/>
       <param name="action_timeout" value="$(arg action_timeout)"/>
