@@ -21,6 +21,7 @@
   <arg name="episode_length" default="" doc="sim: override the config's episode length in steps (empty: keep)"/>
   <arg name="use_sim_time" default="false" doc="publish /clock and stamp with simulated time"/>
   <arg name="status_period" default="1.0" doc="sim: seconds between status lines in the log (0: none)"/>
+  <arg name="respawn" default="false" doc="restart inference and policy when they die (the sim waits for them in lockstep)"/>
   <arg name="output" default="screen" doc="where the nodes log: screen or log"/>
 
   <include file="$(find cemrl_ros)/launch/sim.launch" ns="$(arg ns)">
@@ -40,10 +41,12 @@
   <group ns="$(arg ns)">
     <!-- Not required: without beliefs the policy still acts (on the last belief or the
          prior) and says so in its diagnostics. -->
-    <node pkg="cemrl_ros" type="inference_node" name="inference" output="$(arg output)">
+    <node pkg="cemrl_ros" type="inference_node" name="inference" output="$(arg output)"
+          respawn="$(arg respawn)">
       <param name="checkpoint" value="$(arg checkpoint)"/>
     </node>
-    <node pkg="cemrl_ros" type="policy_node" name="policy" output="$(arg output)">
+    <node pkg="cemrl_ros" type="policy_node" name="policy" output="$(arg output)"
+          respawn="$(arg respawn)">
       <param name="checkpoint" value="$(arg checkpoint)"/>
       <param name="deterministic" value="$(arg deterministic)"/>
       <param name="seed" value="$(arg policy_seed)"/>

@@ -8,6 +8,7 @@
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <std_srvs/SetBool.h>
+#include <std_srvs/Trigger.h>
 #include <tf2_ros/transform_broadcaster.h>
 
 #include "cemrl/env/environment.h"
@@ -44,6 +45,8 @@ class SimNode {
   bool onReset(ResetEpisode::Request& req, ResetEpisode::Response& res);
   bool onSetTask(SetTask::Request& req, SetTask::Response& res);
   bool onPause(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res);
+  // Test hook (~fault_injection): NaN into the physics state before the next step.
+  bool onInjectDivergence(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
 
   ros::NodeHandle nh_, pnh_;
@@ -63,7 +66,7 @@ class SimNode {
 
   ros::Publisher transition_pub_, joint_state_pub_, clock_pub_;
   ros::Subscriber action_sub_;
-  ros::ServiceServer reset_srv_, set_task_srv_, pause_srv_;
+  ros::ServiceServer reset_srv_, set_task_srv_, pause_srv_, inject_srv_;
   tf2_ros::TransformBroadcaster tf_broadcaster_;
   diagnostic_updater::Updater diagnostics_;
 
@@ -78,6 +81,7 @@ class SimNode {
 
   std::optional<std::optional<cemrl::Task>> pending_reset_;
   bool paused_ = false;
+  bool inject_divergence_ = false;
   double episode_return_ = 0.0;
   ros::WallTime last_status_;
 

@@ -56,6 +56,11 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
   reset_srv_ = qpnh.advertiseService("reset_episode", &SimNode::onReset, this);
   set_task_srv_ = qpnh.advertiseService("set_task", &SimNode::onSetTask, this);
   pause_srv_ = qpnh.advertiseService("pause", &SimNode::onPause, this);
+  // Off by default: a running robot must not offer a service that breaks its physics.
+  if (pnh_.param("fault_injection", false)) {
+    inject_srv_ = qpnh.advertiseService("inject_divergence", &SimNode::onInjectDivergence, this);
+    ROS_WARN("sim: fault injection enabled (~inject_divergence); for tests only");
+  }
 
   diagnostics_.setHardwareID("cemrl_sim/" + env_->config().robot);
   diagnostics_.add("simulation", this, &SimNode::diagnose);
@@ -98,6 +103,10 @@ void SimNode::startEpisode(const std::optional<cemrl::Task>& task) {
 }
 
 void SimNode::stepOnce(const Eigen::VectorXd& action) {
+  if (inject_divergence_) {
+    inject_divergence_ = false;
+    env_->sim().data()->qvel[0] = std::nan("");
+  }
   const cemrl::Transition& t = env_->step(action);
   ++steps_;
   clipped_ += env_->lastClippedCount();
@@ -287,6 +296,14 @@ bool SimNode::onPause(std_srvs::SetBool::Request& req, std_srvs::SetBool::Respon
   paused_ = req.data;
   res.success = true;
   res.message = paused_ ? "paused" : "running";
+  return true;
+}
+
+bool SimNode::onInjectDivergence(std_srvs::Trigger::Request& /*req*/,
+                                 std_srvs::Trigger::Response& res) {
+  inject_divergence_ = true;
+  res.success = true;
+  res.message = "NaN goes into the physics state before the next step";
   return true;
 }
 

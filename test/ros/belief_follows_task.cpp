@@ -115,11 +115,12 @@ class Loop {
   }
 
   ros::NodeHandle nh_;
-  std::vector<ros::Subscriber> subs_;
   std::mutex mutex_;
   std::condition_variable cv_;
   std::map<ros::Time, Transition::ConstPtr> transitions_;
   std::map<ros::Time, TaskBelief::ConstPtr> beliefs_;
+  // Last, so destroyed first: no callback runs into the members above once they go.
+  std::vector<ros::Subscriber> subs_;
 };
 
 cemrl_ros::Task goal(double v) {
