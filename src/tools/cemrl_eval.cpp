@@ -1,36 +1,75 @@
 // cemrl_eval --checkpoint <file> [--episodes N] [--no-switch] [--seed S] [--trace csv]
-// Zero-shot evaluation of a trained agent on the test tasks of its config.
+//            [--ablation config|none|noise|constant|all] [--z-noise-std 5]
+// Zero-shot evaluation of a trained agent on the test tasks of its config. --ablation
+// replaces the z the policy sees at evaluation time (paper 7.2); `all` evaluates the
+// normal encoder, z noise and constant z on the same episodes and prints the drops.
+#include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "cemrl/train/evaluator.h"
 
+namespace {
+
+struct Variant {
+  std::string label;
+  cemrl::LatentAblationConfig ablation;
+};
+
+std::vector<Variant> variants(const std::string& which, const cemrl::CemrlConfig& config,
+                              double noise_std) {
+  cemrl::LatentAblationConfig none, noise, constant;
+  none.seed = noise.seed = constant.seed = config.ablation.seed;
+  noise.z_noise_std = noise_std;
+  constant.constant_z = true;
+  if (which == "config") return {{"as configured (" + config.ablation.describe() + ")", config.ablation}};
+  if (which == "none") return {{"normal encoder", none}};
+  if (which == "noise") return {{noise.describe(), noise}};
+  if (which == "constant") return {{constant.describe(), constant}};
+  return {{"normal encoder", none}, {noise.describe(), noise}, {constant.describe(), constant}};
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{"Evaluate a CEMRL checkpoint: deterministic policy, online task inference."};
-  std::string checkpoint, trace_path;
+  std::string checkpoint, trace_path, ablation = "config";
   int episodes = 5;
   bool no_switch = false;
   uint64_t seed = 1000000;
+  double noise_std = 5.0;
   app.add_option("--checkpoint", checkpoint, "model.ckpt or checkpoint.ckpt")->required();
   app.add_option("--episodes", episodes, "episodes on test tasks")->check(CLI::PositiveNumber);
   app.add_flag("--no-switch", no_switch, "keep the task fixed inside each episode");
   app.add_option("--seed", seed, "seed of the first episode (then +1 per episode)");
   app.add_option("--trace", trace_path, "write every tick (goal, velocity, reward, belief) to this CSV");
+  app.add_option("--ablation", ablation,
+                 "the z the policy sees: config (the checkpoint's ablation section), none "
+                 "(the encoder's), noise (plus N(0, std^2)), constant (0), or all three "
+                 "side by side with the drop against the encoder's")
+      ->check(CLI::IsMember({"config", "none", "noise", "constant", "all"}));
+  app.add_option("--z-noise-std", noise_std, "std of the noise ablation (paper: 5)")
+      ->check(CLI::NonNegativeNumber);
   CLI11_PARSE(app, argc, argv);
 
   try {
     auto model = cemrl::CemrlModel::load(checkpoint);
-    cemrl::Evaluator evaluator(model->config(), *model);
+    const cemrl::CemrlConfig& config = model->config();
+    const int K = config.encoder.num_classes;
     std::ofstream trace;
     if (!trace_path.empty()) {
       trace.open(trace_path);
       if (!trace) throw std::runtime_error("cannot write '" + trace_path + "'");
       trace << "episode,step,time,task_param,forward_velocity,reward,most_likely_class,z0,z0_var";
-      for (int k = 0; k < model->config().encoder.num_classes; ++k) trace << ",p" << k;
+      for (int k = 0; k < K; ++k) trace << ",p" << k;
+      trace << ",task_family,policy_z0";
+      if (ablation == "all") trace << ",ablation";
       trace << "\n";
     }
+    std::string variant_label;
     auto on_tick = [&](const cemrl::EvalTick& tick) {
       if (!trace.is_open()) return;
       const auto& t = *tick.transition;
@@ -39,21 +78,49 @@ int main(int argc, char** argv) {
             << t.forward_velocity << ',' << t.reward << ',' << b.most_likely_class << ','
             << b.z[0] << ',' << b.z_variance[0];
       for (int k = 0; k < b.class_probs.size(); ++k) trace << ',' << b.class_probs[k];
+      trace << ',' << t.task.name() << ',' << (*tick.policy_z)[0];
+      if (ablation == "all") trace << ',' << variant_label;
       trace << '\n';
     };
-    const cemrl::EvalStats s = evaluator.run(episodes, !no_switch, seed, on_tick);
+
     std::printf("checkpoint %s (version %u, %lu env steps, epoch %d)\n", checkpoint.c_str(),
                 model->version, static_cast<unsigned long>(model->env_steps), model->epoch);
-    std::printf("%d episodes of %d steps, %s: mean return %.1f\n", s.episodes,
-                model->config().eval.episode_length > 0 ? model->config().eval.episode_length
-                                                        : model->config().env.episode_length,
-                no_switch ? "task fixed per episode" : "task switches inside episodes",
-                s.mean_return);
-    if (model->config().env.tasks.family == cemrl::TaskFamily::GoalVelocity) {
-      std::printf("velocity error after settling %.3f m/s; %d goals, %.0f%% reached within "
-                  "%.1f m/s after %.1f ticks on average\n",
-                  s.velocity_error, s.changes, 100 * s.settled_fraction,
-                  model->config().eval.tolerance, s.settle_ticks);
+    std::printf("%d episodes of %d steps, %s\n", episodes,
+                config.eval.episode_length > 0 ? config.eval.episode_length
+                                               : config.env.episode_length,
+                no_switch ? "task fixed per episode" : "task switches inside episodes");
+    const bool velocity = config.env.tasks.includes(cemrl::TaskFamily::GoalVelocity);
+    double reference = std::nan("");
+    for (const Variant& v : variants(ablation, config, noise_std)) {
+      cemrl::Evaluator evaluator(config, *model);
+      evaluator.setAblation(v.ablation);
+      variant_label = v.ablation.describe();
+      // The same seeds for every variant: the drop compares like with like.
+      const cemrl::EvalStats s = evaluator.run(episodes, !no_switch, seed, on_tick);
+      if (std::isnan(reference)) reference = s.mean_return;
+      std::printf("%-28s mean return %9.1f", v.label.c_str(), s.mean_return);
+      if (ablation == "all" && !v.ablation.active()) std::printf("  (reference)");
+      if (ablation == "all" && v.ablation.active()) {
+        std::printf("  drop %8.1f (%.0f%% of |reference|)", reference - s.mean_return,
+                    100.0 * (reference - s.mean_return) / std::abs(reference));
+      }
+      std::printf("\n");
+      if (velocity) {
+        std::printf("  velocity error after settling %.3f m/s; %d goals, %.0f%% reached within "
+                    "%.1f m/s after %.1f ticks on average\n",
+                    s.velocity_error, s.changes, 100 * s.settled_fraction, config.eval.tolerance,
+                    s.settle_ticks);
+      }
+      if (config.env.tasks.mixed()) {
+        for (const auto& b : s.base_tasks) {
+          std::printf("  %-14s %6ld ticks, reward/tick %7.3f, most likely class:",
+                      cemrl::toString(b.family).c_str(), b.ticks, b.mean_reward);
+          for (int k = 0; k < K; ++k) {
+            std::printf(" %3.0f%%", b.ticks ? 100.0 * b.most_likely_class[k] / b.ticks : 0.0);
+          }
+          std::printf("\n");
+        }
+      }
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "cemrl_eval: %s\n", e.what());

@@ -13,16 +13,33 @@ namespace cemrl {
 // How the training and test task sets are drawn (cemrl.md section 6).
 struct TaskSetConfig {
   TaskFamily family = TaskFamily::GoalVelocity;
+  // More than one base task (cheetah-mixed-tasks): all of them, `family` first. Empty:
+  // `family` alone. YAML takes either `family` or `base_tasks`.
+  std::vector<TaskFamily> base_tasks;
   double low = 0.5;   // goal velocity range, m/s (unused for directions)
   double high = 3.0;
-  int num_train = 100;
+  int num_train = 100;  // goal velocities per split (the other families' tasks are fixed)
   int num_test = 30;
   uint64_t seed = 1;  // task sets are a function of this seed alone
+  // Index (in both splits) of the task every episode starts with; -1: drawn. Commands
+  // and triggers still change it (cheetah-continual-dir: 0, forward).
+  int start_task = -1;
+
+  std::vector<TaskFamily> baseTasks() const;
+  bool mixed() const { return base_tasks.size() > 1; }
+  bool includes(TaskFamily f) const;
 };
 
 enum class TriggerMode { None, Time, Location, Command };
 std::string toString(TriggerMode mode);
 TriggerMode triggerModeFromString(const std::string& name);
+
+// Which landmark may make the first change of an episode (location trigger); after
+// it, both sides count. Positive: the backward landmark is dead until the robot has
+// reached the one ahead (cheetah-continual-dir).
+enum class LandmarkSide { Either, Positive, Negative };
+std::string toString(LandmarkSide side);
+LandmarkSide landmarkSideFromString(const std::string& name);
 
 // When the task changes inside an episode. Randomised per episode from the episode seed.
 struct TriggerConfig {
@@ -31,6 +48,7 @@ struct TriggerConfig {
   int max_interval_steps = 300;
   double landmark_spacing = 10.0;  // location trigger: m between landmarks
   double landmark_jitter = 5.0;    // m, U[0, jitter] added to each spacing
+  LandmarkSide first_landmark = LandmarkSide::Either;
 
   // Keys of a trigger mapping; missing ones keep the values of `defaults`.
   static TriggerConfig fromYaml(const YAML::Node& node, const std::string& where,

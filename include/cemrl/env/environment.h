@@ -8,6 +8,7 @@
 #include "cemrl/env/env_config.h"
 #include "cemrl/env/mujoco_sim.h"
 #include "cemrl/env/robot.h"
+#include "cemrl/env/task_reward.h"
 #include "cemrl/env/task_set.h"
 #include "cemrl/env/task_trigger.h"
 #include "cemrl/env/transition.h"
@@ -18,6 +19,7 @@ namespace cemrl {
 // changes the task inside an episode, and the reward of cemrl.md section 6:
 //   velocity:  -|v_x - v_goal|            - ctrl_cost_weight * sum a^2
 //   direction: direction_reward_weight * dir * v_x - ctrl_cost_weight * sum a^2
+//   rollover, stand-up (cheetah-mixed-tasks): see task_reward.h
 // plus alive_bonus and minus contact_cost_weight * clippedContactForceSquares, each
 // only when its weight is non-zero. An episode ends by the time limit (truncated), by
 // divergence (truncated, diverged) or, for robots with a healthy-state check
@@ -52,8 +54,8 @@ class Environment {
   // std::invalid_argument for a task that does not fit this environment.
   void setTask(const Task& task);
 
-  // Throws std::invalid_argument for a task that does not fit this environment (wrong
-  // family, bad parameters).
+  // Throws std::invalid_argument for a task that does not fit this environment (a
+  // family that is not one of its base tasks, bad parameters).
   void checkTaskFits(const Task& task) const;
 
   const Task& currentTask() const { return task_; }
@@ -69,9 +71,11 @@ class Environment {
   const MujocoSim& sim() const { return sim_; }
 
  private:
-  double taskReward(double velocity, double sum_sq_action) const;
   // The task's reward plus the robot's terms; computes contact forces when weighted.
-  double reward(double velocity, double sum_sq_action);
+  double reward(const StepMeasures& measures, double sum_sq_action);
+  // A commanded task with the index of its task-set twin, so that triggers treat it like
+  // any other task of the set (goal velocities keep -1).
+  Task withCanonicalIndex(Task task) const;
 
   EnvConfig config_;
   MujocoSim sim_;
@@ -93,6 +97,10 @@ class Environment {
   int dropped_ = -1;
   Eigen::VectorXd observation_;
   Eigen::VectorXd ctrl_low_, ctrl_high_;
+  // qpos of the planar root's hinge and height slide, for rollover and stand-up; -1 when
+  // no base task needs them.
+  int rooty_qpos_ = -1;
+  int rootz_qpos_ = -1;
   Transition transition_;
 };
 

@@ -5,9 +5,12 @@
 
 namespace cemrl {
 
-// What a task asks of the robot. The family fixes the reward's shape; the parameters
-// fix the task inside the family (goal velocity in m/s, or direction +1 / -1).
-enum class TaskFamily { GoalVelocity, GoalDirection };
+// What a task asks of the robot. The family (the base task of cheetah-mixed-tasks) fixes
+// the reward's shape; the one parameter fixes the task inside the family: goal velocity
+// in m/s, direction +1 / -1, rollover direction +1 (forward) / -1 (backward), and 0 for
+// stand-up, which has no sub-tasks (the slot keeps every task one parameter, as the
+// Task message and the replay buffer's ground truth expect).
+enum class TaskFamily { GoalVelocity, GoalDirection, Rollover, StandUp };
 
 std::string toString(TaskFamily family);
 // Throws std::invalid_argument naming the known families.
@@ -27,10 +30,12 @@ struct Task {
 };
 
 // Throws std::invalid_argument when the parameters do not fit the family
-// (wrong count, non-finite, a direction other than +1 / -1).
+// (wrong count, non-finite, a direction other than +1 / -1, stand-up other than 0).
 void validateTask(const Task& task);
 
 Task goalVelocityTask(double velocity, int index = -1);
 Task goalDirectionTask(double direction, int index = -1);
+Task rolloverTask(double direction, int index = -1);
+Task standUpTask(int index = -1);
 
 }  // namespace cemrl

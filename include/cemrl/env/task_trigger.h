@@ -16,7 +16,8 @@ class TaskTrigger {
   // New episode: draws the first interval or the first landmarks.
   void reset(std::mt19937_64& rng);
   // After each step, with the torso's forward position x (m). True when the task must
-  // change before the next step; the next interval or landmark is drawn then.
+  // change before the next step; the next interval or landmark is drawn then. Until the
+  // first change, a landmark on the side config.first_landmark excludes does not count.
   bool update(double x, std::mt19937_64& rng);
 
   double nextPositiveLandmark() const { return positive_landmark_; }
@@ -31,6 +32,7 @@ class TaskTrigger {
   TriggerConfig config_;
   int interval_ = 0;
   int steps_since_change_ = 0;
+  int changes_ = 0;  // this episode's
   double positive_landmark_ = 0.0;
   double negative_landmark_ = 0.0;
 };

@@ -9,6 +9,7 @@
 #include "cemrl/model/decoder.h"
 #include "cemrl/model/gmm_encoder.h"
 #include "cemrl/model/sac.h"
+#include "cemrl/train/latent_ablation.h"
 #include "cemrl/train/reconstruction_trainer.h"
 
 namespace cemrl {
@@ -45,6 +46,8 @@ struct CemrlConfig {
   SacConfig sac;
   TrainLoopConfig train;
   EvalConfig eval;
+  // The policy's view of z in collection, SAC updates and evaluation (paper 7.2).
+  LatentAblationConfig ablation;
   std::string yaml;  // the document it was read from, stored in checkpoints
 
   // Reads every section of a config document; dimensions that follow from the robot

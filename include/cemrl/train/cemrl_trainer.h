@@ -10,6 +10,7 @@
 #include "cemrl/model/cemrl_model.h"
 #include "cemrl/train/cemrl_config.h"
 #include "cemrl/train/evaluator.h"
+#include "cemrl/train/latent_ablation.h"
 #include "cemrl/train/reconstruction_trainer.h"
 #include "cemrl/train/relabeler.h"
 
@@ -78,6 +79,8 @@ class CemrlTrainer {
   std::unique_ptr<ReconstructionTrainer> reconstruction_;
   Relabeler relabeler_;
   std::mt19937_64 rng_;
+  // config.ablation on the policy's z (collection and SAC batches), its own stream.
+  LatentAblation ablation_;
   uint64_t episodes_collected_ = 0;
   double wall_offset_ = 0.0;  // wall time of the run before this process
   SacBatch<float> batch_;

@@ -1,12 +1,24 @@
 #pragma once
 
 #include <functional>
+#include <vector>
 
 #include "cemrl/env/environment.h"
 #include "cemrl/model/cemrl_model.h"
 #include "cemrl/model/task_inference.h"
+#include "cemrl/train/latent_ablation.h"
 
 namespace cemrl {
+
+// Ticks of one base task (cheetah-mixed-tasks), and where the belief put them.
+struct BaseTaskStats {
+  TaskFamily family = TaskFamily::GoalVelocity;
+  long ticks = 0;
+  double mean_reward = 0.0;  // per tick
+  // Ticks on which each encoder class was the most likely one (K entries): the belief's
+  // classes separate the base tasks when each base task has its own dominant class.
+  std::vector<long> most_likely_class;
+};
 
 struct EvalStats {
   int episodes = 0;
@@ -15,7 +27,9 @@ struct EvalStats {
   double velocity_error = 0.0;  // mean |v - v_goal|, ticks right after a change left out
   double settle_ticks = 0.0;    // mean ticks after a change until within tolerance
   double settled_fraction = 0.0;  // changes (and episode starts) that settled at all
-  int changes = 0;              // task changes seen (episode starts count as one)
+  int changes = 0;              // changes to a velocity task (episode starts count as one)
+  // One entry per base task of the environment, in config order.
+  std::vector<BaseTaskStats> base_tasks;
 };
 
 // What one evaluation tick looked like, for plots and the CLI's trace output.
@@ -23,22 +37,29 @@ struct EvalTick {
   int episode = 0;
   const Transition* transition = nullptr;
   const Belief* belief = nullptr;  // the belief the action was chosen on
+  const Eigen::VectorXf* policy_z = nullptr;  // the z the policy saw: belief z, ablated
 };
 
 // Evaluates a model zero-shot: deterministic policy, empty context at episode start,
 // the belief inferred at every tick from the last T transitions, on the test tasks.
 class Evaluator {
  public:
+  // The policy sees z through config.ablation unless setAblation replaces it.
   Evaluator(const CemrlConfig& config, CemrlModel& model);
 
+  // Evaluate with another ablation of the policy's z (cemrl_eval --ablation).
+  void setAblation(const LatentAblationConfig& ablation);
+
   // `switching`: the task changes inside the episode (config.eval.switching), else
-  // never. Seeds are seed, seed + 1, ... per episode.
+  // never. Seeds are seed, seed + 1, ... per episode; the ablation's noise restarts per
+  // episode from its own seed and the episode's.
   EvalStats run(int episodes, bool switching, uint64_t seed,
                 const std::function<void(const EvalTick&)>& on_tick = nullptr);
 
  private:
   CemrlConfig config_;
   CemrlModel& model_;
+  LatentAblation ablation_;
 };
 
 }  // namespace cemrl

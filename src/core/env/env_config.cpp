@@ -1,9 +1,11 @@
 #include "cemrl/env/env_config.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <stdexcept>
 
+#include "cemrl/env/task_set.h"
 #include "cemrl/io/config_reader.h"
 
 namespace cemrl {
@@ -25,6 +27,32 @@ TriggerMode triggerModeFromString(const std::string& name) {
   if (name == "command") return TriggerMode::Command;
   throw std::invalid_argument("unknown trigger mode '" + name +
                               "' (known: none, time, location, command)");
+}
+
+std::string toString(LandmarkSide side) {
+  switch (side) {
+    case LandmarkSide::Either: return "either";
+    case LandmarkSide::Positive: return "positive";
+    case LandmarkSide::Negative: return "negative";
+  }
+  throw std::logic_error("unhandled LandmarkSide");
+}
+
+LandmarkSide landmarkSideFromString(const std::string& name) {
+  if (name == "either") return LandmarkSide::Either;
+  if (name == "positive") return LandmarkSide::Positive;
+  if (name == "negative") return LandmarkSide::Negative;
+  throw std::invalid_argument("unknown landmark side '" + name +
+                              "' (known: either, positive, negative)");
+}
+
+std::vector<TaskFamily> TaskSetConfig::baseTasks() const {
+  return base_tasks.empty() ? std::vector<TaskFamily>{family} : base_tasks;
+}
+
+bool TaskSetConfig::includes(TaskFamily f) const {
+  const auto all = baseTasks();
+  return std::find(all.begin(), all.end(), f) != all.end();
 }
 
 std::string toString(NoiseDistribution distribution) {
@@ -50,6 +78,12 @@ TriggerConfig TriggerConfig::fromYaml(const YAML::Node& node, const std::string&
   c.max_interval_steps = r.get("max_interval_steps", c.max_interval_steps);
   c.landmark_spacing = r.get("landmark_spacing", c.landmark_spacing);
   c.landmark_jitter = r.get("landmark_jitter", c.landmark_jitter);
+  try {
+    c.first_landmark =
+        landmarkSideFromString(r.get("first_landmark", toString(c.first_landmark)));
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("config " + where + ".first_landmark: " + e.what());
+  }
   r.finish();
   return c;
 }
@@ -81,12 +115,39 @@ EnvConfig EnvConfig::fromYaml(const YAML::Node& env) {
   noise.finish();
 
   ConfigReader tasks(r.child("tasks"), "env.tasks");
-  c.tasks.family = taskFamilyFromString(tasks.get("family", toString(c.tasks.family)));
+  const std::string family = tasks.get("family", std::string());
+  const YAML::Node base_tasks = tasks.child("base_tasks");
+  if (base_tasks && !base_tasks.IsNull()) {
+    if (!family.empty()) {
+      throw std::invalid_argument("config env.tasks: give either family or base_tasks");
+    }
+    if (!base_tasks.IsSequence() || base_tasks.size() == 0) {
+      throw std::invalid_argument("config env.tasks.base_tasks must be a non-empty list of "
+                                  "task families");
+    }
+    for (const auto& name : tasks.get("base_tasks", std::vector<std::string>())) {
+      try {
+        c.tasks.base_tasks.push_back(taskFamilyFromString(name));
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(std::string("config env.tasks.base_tasks: ") + e.what());
+      }
+    }
+    c.tasks.family = c.tasks.base_tasks.front();
+    // One base task is just that family.
+    if (c.tasks.base_tasks.size() == 1) c.tasks.base_tasks.clear();
+  } else if (!family.empty()) {
+    try {
+      c.tasks.family = taskFamilyFromString(family);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("config env.tasks.family: ") + e.what());
+    }
+  }
   c.tasks.low = tasks.get("low", c.tasks.low);
   c.tasks.high = tasks.get("high", c.tasks.high);
   c.tasks.num_train = tasks.get("num_train", c.tasks.num_train);
   c.tasks.num_test = tasks.get("num_test", c.tasks.num_test);
   c.tasks.seed = tasks.get("seed", c.tasks.seed);
+  c.tasks.start_task = tasks.get("start_task", c.tasks.start_task);
   tasks.finish();
 
   c.trigger = TriggerConfig::fromYaml(r.child("trigger"), "env.trigger", c.trigger);
@@ -117,8 +178,32 @@ void EnvConfig::validate() const {
     fail("healthy_z_range must be [low, high] with low < high (or absent)");
   }
   if (!(reset_noise_qpos >= 0) || !(reset_noise_qvel >= 0)) fail("reset_noise must be >= 0");
-  if (tasks.family == TaskFamily::GoalVelocity && !(tasks.low <= tasks.high)) {
+  if (tasks.includes(TaskFamily::GoalVelocity) && !(tasks.low <= tasks.high)) {
     fail("tasks.low must be <= tasks.high");
+  }
+  if (!tasks.base_tasks.empty()) {
+    if (tasks.base_tasks.front() != tasks.family) {
+      fail("tasks.family must be the first of tasks.base_tasks");
+    }
+    for (size_t i = 0; i < tasks.base_tasks.size(); ++i) {
+      for (size_t j = 0; j < i; ++j) {
+        if (tasks.base_tasks[i] == tasks.base_tasks[j]) {
+          fail("tasks.base_tasks lists " + toString(tasks.base_tasks[i]) + " twice");
+        }
+      }
+    }
+  }
+  if (tasks.start_task < -1) fail("tasks.start_task must be -1 (drawn) or a task index");
+  if (tasks.start_task >= 0) {
+    int in_both = 0;
+    for (TaskFamily f : tasks.baseTasks()) in_both += TaskSet::fixedTaskCount(f);
+    if (tasks.includes(TaskFamily::GoalVelocity)) {
+      in_both += std::min(tasks.num_train, tasks.num_test);
+    }
+    if (tasks.start_task >= in_both) {
+      fail("tasks.start_task " + std::to_string(tasks.start_task) + " is not a task of both "
+           "splits (" + std::to_string(in_both) + " tasks)");
+    }
   }
   // Every task of both sets is drawn when the environment is built.
   constexpr int kMaxTasks = 1000000;

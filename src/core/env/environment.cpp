@@ -33,6 +33,16 @@ Environment::Environment(const EnvConfig& config)
   if (!config.healthy_z_range.empty()) {
     robot_->setHealthyZRange(config.healthy_z_range[0], config.healthy_z_range[1]);
   }
+  if (config.tasks.includes(TaskFamily::Rollover) || config.tasks.includes(TaskFamily::StandUp)) {
+    try {
+      rooty_qpos_ = sim_.qposAddress("rooty");
+      rootz_qpos_ = sim_.qposAddress("rootz");
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("config env.tasks: rollover and stand_up need a planar "
+                                  "robot with root joints rooty and rootz; robot '" +
+                                  config.robot + "': " + e.what());
+    }
+  }
   transition_.state = Eigen::VectorXd::Zero(observationDim());
   transition_.next_state = Eigen::VectorXd::Zero(observationDim());
   transition_.action = Eigen::VectorXd::Zero(actionDim());
@@ -41,20 +51,25 @@ Environment::Environment(const EnvConfig& config)
 
 void Environment::checkTaskFits(const Task& task) const {
   validateTask(task);
-  if (task.family != config_.tasks.family) {
+  if (!config_.tasks.includes(task.family)) {
+    std::string families;
+    for (TaskFamily f : config_.tasks.baseTasks()) {
+      families += (families.empty() ? "" : ", ") + toString(f);
+    }
     throw std::invalid_argument("task " + task.describe() + " does not fit this environment (" +
-                                toString(config_.tasks.family) + ")");
+                                families + ")");
   }
 }
 
-namespace {
-// A commanded direction takes the index of its task-set twin, so that the location
-// trigger flips it like any other direction task.
-Task withCanonicalIndex(Task task) {
-  if (task.family == TaskFamily::GoalDirection) task.index = task.params[0] > 0 ? 0 : 1;
+Task Environment::withCanonicalIndex(Task task) const {
+  if (task.family == TaskFamily::GoalVelocity) return task;
+  // Fixed tasks sit at the same index in both splits (TaskSet): a commanded direction
+  // is flipped by the location trigger like any other.
+  for (const Task& t : task_set_.tasks(TaskSplit::Train)) {
+    if (t.family == task.family && t.params == task.params) task.index = t.index;
+  }
   return task;
 }
-}  // namespace
 
 const Transition& Environment::reset(uint64_t seed, const std::optional<Task>& task) {
   if (task) checkTaskFits(*task);
@@ -64,6 +79,8 @@ const Transition& Environment::reset(uint64_t seed, const std::optional<Task>& t
   } else if (pending_task_) {
     // A command that arrived after the last step of an episode applies to the next one.
     task_ = *pending_task_;
+  } else if (const Task* start = task_set_.startTask(split_)) {
+    task_ = *start;
   } else {
     task_ = task_set_.draw(split_, rng_);
   }
@@ -140,6 +157,7 @@ const Transition& Environment::step(const Eigen::Ref<const Eigen::VectorXd>& act
   }
 
   const double x_before = robot_->forwardPosition(sim_);
+  const double pitch_before = rooty_qpos_ >= 0 ? d->qpos[rooty_qpos_] : 0.0;
   const bool ok = sim_.step(config_.frame_skip);
   clock_ += dt_;
   t.time = clock_;
@@ -164,7 +182,13 @@ const Transition& Environment::step(const Eigen::Ref<const Eigen::VectorXd>& act
   t.next_state = observation_;
   t.forward_position = x_after;
   t.forward_velocity = (x_after - x_before) / dt_;
-  t.reward = reward(t.forward_velocity, t.action.squaredNorm());
+  StepMeasures measures;
+  measures.forward_velocity = t.forward_velocity;
+  if (rooty_qpos_ >= 0) {
+    measures.pitch_velocity = (d->qpos[rooty_qpos_] - pitch_before) / dt_;
+    measures.height = d->qpos[rootz_qpos_];
+  }
+  t.reward = reward(measures, t.action.squaredNorm());
   // An unhealthy state is a real terminal of the MDP (done), unlike the time limit.
   // Both can hold on the same step.
   t.done = !robot_->healthy(sim_);
@@ -183,18 +207,6 @@ void Environment::setTask(const Task& task) {
   pending_task_ = withCanonicalIndex(task);
 }
 
-double Environment::taskReward(double velocity, double sum_sq_action) const {
-  const double ctrl_cost = config_.ctrl_cost_weight * sum_sq_action;
-  const double param = task_.params[0];
-  switch (task_.family) {
-    case TaskFamily::GoalVelocity: return -std::abs(velocity - param) - ctrl_cost;
-    case TaskFamily::GoalDirection:
-      // A weight of 1 (the default) leaves param * velocity bit for bit as it was.
-      return config_.direction_reward_weight * param * velocity - ctrl_cost;
-  }
-  throw std::logic_error("unhandled TaskFamily");
-}
-
 void Environment::observe() {
   robot_->observe(sim_, robot_observation_);
   if (dropped_ < 0) {
@@ -206,8 +218,9 @@ void Environment::observe() {
   observation_.tail(n - dropped_ - 1) = robot_observation_.tail(n - dropped_ - 1);
 }
 
-double Environment::reward(double velocity, double sum_sq_action) {
-  double r = taskReward(velocity, sum_sq_action);
+double Environment::reward(const StepMeasures& measures, double sum_sq_action) {
+  double r = taskReward(task_, measures, config_.ctrl_cost_weight, sum_sq_action,
+                        config_.direction_reward_weight);
   // Terms with a zero weight are skipped, not added as 0, so that the half-cheetah's
   // rewards stay bit for bit what they were (and no contact forces are computed).
   if (config_.alive_bonus != 0.0) r += config_.alive_bonus;

@@ -4,6 +4,7 @@ namespace cemrl {
 
 void TaskTrigger::reset(std::mt19937_64& rng) {
   steps_since_change_ = 0;
+  changes_ = 0;
   interval_ = drawInterval(rng);
   positive_landmark_ = landmarkStep(rng);
   negative_landmark_ = -landmarkStep(rng);
@@ -19,18 +20,25 @@ bool TaskTrigger::update(double x, std::mt19937_64& rng) {
       if (steps_since_change_ < interval_) return false;
       steps_since_change_ = 0;
       interval_ = drawInterval(rng);
+      ++changes_;
       return true;
-    case TriggerMode::Location:
+    case TriggerMode::Location: {
       // Landmarks march outward on both sides: passing one moves it further out.
-      if (x > positive_landmark_) {
+      const bool first = changes_ == 0;
+      if (x > positive_landmark_ &&
+          !(first && config_.first_landmark == LandmarkSide::Negative)) {
         positive_landmark_ += landmarkStep(rng);
+        ++changes_;
         return true;
       }
-      if (x < negative_landmark_) {
+      if (x < negative_landmark_ &&
+          !(first && config_.first_landmark == LandmarkSide::Positive)) {
         negative_landmark_ -= landmarkStep(rng);
+        ++changes_;
         return true;
       }
       return false;
+    }
   }
   return false;
 }

@@ -144,6 +144,7 @@ CemrlConfig CemrlConfig::fromYaml(const YAML::Node& root) {
   require(e.episodes >= 0 && e.episode_length >= 0 && e.every >= 1 && e.tolerance > 0 &&
               e.settle_window >= 1 && e.exclude_after_change >= 0,
           "eval: episodes >= 0, every >= 1, tolerance > 0, settle_window >= 1");
+  c.ablation = LatentAblationConfig::fromYaml(top.child("ablation"));
   top.finish();
 
   std::ostringstream text;

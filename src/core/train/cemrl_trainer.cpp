@@ -25,6 +25,15 @@ std::string rngState(const std::mt19937_64& rng) {
   return out.str();
 }
 
+// The ablation noise of a run: a function of the run seed and the ablation's own seed.
+LatentAblationConfig runAblation(const CemrlConfig& config) {
+  LatentAblationConfig c = config.ablation;
+  std::seed_seq seq{config.train.seed, config.ablation.seed, uint64_t{0xab1a710}};
+  std::mt19937_64 mixer(seq);
+  c.seed = mixer();
+  return c;
+}
+
 double now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
@@ -34,7 +43,8 @@ CemrlTrainer::CemrlTrainer(const CemrlConfig& config, std::string out_dir)
     : config_(config),
       out_dir_(std::move(out_dir)),
       model_(std::make_unique<CemrlModel>(config)),
-      rng_(config.train.seed) {
+      rng_(config.train.seed),
+      ablation_(runAblation(config)) {
   env_ = std::make_unique<Environment>(config.env);
   buffer_ = std::make_unique<ReplayBuffer>(config.train.buffer_capacity, env_->observationDim(),
                                            env_->actionDim(), config.encoder.latent_dim);
@@ -67,6 +77,7 @@ double CemrlTrainer::collect(int episodes, int steps) {
     for (int k = 0; k < steps && !env_->episodeOver(); ++k) {
       obs_z.topRows(O) = t->next_state.cast<float>();
       obs_z.bottomRows(D) = inference.infer().z;
+      ablation_.apply(obs_z.bottomRows(D));
       action = model_->sac().act(obs_z, false, rng_).cast<double>();
       t = &env_->step(action);
       episode_return += t->reward;
@@ -100,6 +111,9 @@ SacLosses CemrlTrainer::trainSac(int steps) {
       batch_.next_z.col(b) = buffer_->latents().col(buffer_->nextSlot(s));
       batch_.not_done(0, b) = buffer_->done(s) ? 0.0f : 1.0f;
     }
+    // The policy and critics learn on the z they will act on.
+    ablation_.apply(batch_.z);
+    ablation_.apply(batch_.next_z);
     last = model_->sac().update(batch_, rng_);
   }
   return last;
@@ -201,6 +215,8 @@ void CemrlTrainer::saveCheckpoint() {
   full.putDouble("trainer.state_weight", reconstruction_->stateWeight());
   full.putDouble("trainer.reward_weight", reconstruction_->rewardWeight());
   full.putText("trainer.rng", rngState(rng_));
+  // Only with an ablation: checkpoints of plain runs stay as they were.
+  if (ablation_.active()) full.putText("trainer.ablation_rng", ablation_.rngState());
   full.putInt("trainer.episodes_collected", static_cast<int64_t>(episodes_collected_));
   full.putInt("trainer.buffer_total", static_cast<int64_t>(buffer_->totalAdded()));
   full.save(out_dir_ + "/" + kCheckpoint);
@@ -241,12 +257,21 @@ void CemrlTrainer::resume() {
   std::mt19937_64 rng;
   rng_text >> rng;
   if (!rng_text) throw std::runtime_error("checkpoint '" + path + "': bad trainer.rng");
+  LatentAblation ablation = ablation_;
+  if (ablation.active()) {
+    try {
+      ablation.setRngState(full.text("trainer.ablation_rng"));
+    } catch (const std::runtime_error& e) {
+      throw std::runtime_error("checkpoint '" + path + "': trainer.ablation_rng: " + e.what());
+    }
+  }
 
   // All read: commit.
   model_ = std::move(model);
   buffer_ = std::move(buffer);
   reconstruction_ = std::move(reconstruction);
   rng_ = rng;
+  ablation_ = ablation;
   episodes_collected_ = static_cast<uint64_t>(full.integer("trainer.episodes_collected"));
 }
 

@@ -7,7 +7,11 @@
 namespace cemrl {
 
 Evaluator::Evaluator(const CemrlConfig& config, CemrlModel& model)
-    : config_(config), model_(model) {}
+    : config_(config), model_(model), ablation_(config.ablation) {}
+
+void Evaluator::setAblation(const LatentAblationConfig& ablation) {
+  ablation_ = LatentAblation(ablation);
+}
 
 EvalStats Evaluator::run(int episodes, bool switching, uint64_t seed,
                          const std::function<void(const EvalTick&)>& on_tick) {
@@ -22,44 +26,67 @@ EvalStats Evaluator::run(int episodes, bool switching, uint64_t seed,
   Eigen::MatrixXf obs_z(O + D, 1);
   Eigen::VectorXd action(env.actionDim());
   std::mt19937_64 unused_rng(0);  // deterministic acting draws nothing
-  const bool velocity = ec.tasks.family == TaskFamily::GoalVelocity;
+  const bool velocity = ec.tasks.includes(TaskFamily::GoalVelocity);
+  Eigen::VectorXf policy_z(D);
 
   EvalStats stats;
+  const std::vector<TaskFamily> families = ec.tasks.baseTasks();
+  for (TaskFamily f : families) {
+    BaseTaskStats b;
+    b.family = f;
+    b.most_likely_class.assign(config_.encoder.num_classes, 0);
+    stats.base_tasks.push_back(b);
+  }
   double total_return = 0, error_sum = 0, settle_sum = 0;
   long error_count = 0;
   int settled = 0;
   for (int e = 0; e < episodes; ++e) {
     const Transition* t = &env.reset(seed + e);
     inference.reset();
+    if (ablation_.active()) {
+      std::seed_seq seq{ablation_.config().seed, seed + e};
+      std::mt19937_64 mixer(seq);
+      ablation_.seed(mixer());
+    }
     double episode_return = 0;
     // Settling: ticks since the last change, and a short moving average of |v - goal|.
     int since_change = 0;
     bool settled_now = false;
     std::deque<double> recent;
-    ++stats.changes;
-    double goal = t->task.params[0];
+    Task goal = t->task;
+    if (goal.family == TaskFamily::GoalVelocity) ++stats.changes;
     while (!env.episodeOver()) {
       const Belief& belief = inference.infer();
+      policy_z = belief.z;
+      ablation_.apply(policy_z);
       obs_z.topRows(O) = t->next_state.cast<float>();
-      obs_z.bottomRows(D) = belief.z;
+      obs_z.bottomRows(D) = policy_z;
       action = model_.sac().act(obs_z, true, unused_rng).cast<double>();
       t = &env.step(action);
-      if (on_tick) on_tick(EvalTick{e, t, &belief});
+      if (on_tick) on_tick(EvalTick{e, t, &belief, &policy_z});
       episode_return += t->reward;
+      for (BaseTaskStats& b : stats.base_tasks) {
+        if (b.family != t->task.family) continue;
+        ++b.ticks;
+        b.mean_reward += t->reward;  // a sum until the end
+        ++b.most_likely_class[belief.most_likely_class];
+      }
       if (!t->diverged) {
         inference.observe(t->state.cast<float>(), t->action.cast<float>(),
                           static_cast<float>(t->reward), t->next_state.cast<float>());
       }
       if (!velocity) continue;
-      if (t->task.params[0] != goal) {
-        goal = t->task.params[0];
+      if (t->task.family != goal.family || t->task.params != goal.params) {
+        goal = t->task;
         since_change = 0;
         settled_now = false;
         recent.clear();
-        ++stats.changes;
+        if (goal.family == TaskFamily::GoalVelocity) ++stats.changes;
       }
+      // Rollover and stand-up ticks (mixed tasks) have no velocity to track.
+      if (goal.family != TaskFamily::GoalVelocity) continue;
       ++since_change;
-      const double err = std::abs(t->forward_velocity - goal);
+      const double err = std::abs(t->forward_velocity - goal.params[0]);
       recent.push_back(err);
       if (static_cast<int>(recent.size()) > config_.eval.settle_window) recent.pop_front();
       double avg = 0;
@@ -78,6 +105,9 @@ EvalStats Evaluator::run(int episodes, bool switching, uint64_t seed,
     }
     total_return += episode_return;
     ++stats.episodes;
+  }
+  for (BaseTaskStats& b : stats.base_tasks) {
+    b.mean_reward = b.ticks ? b.mean_reward / b.ticks : std::numeric_limits<double>::quiet_NaN();
   }
   const double nan = std::numeric_limits<double>::quiet_NaN();
   stats.mean_return = stats.episodes ? total_return / stats.episodes : nan;

@@ -1,0 +1,74 @@
+# cheetah-mixed-tasks (paper section 6.4): three qualitatively different base tasks on the
+# half-cheetah, each with the control cost -0.05 sum(a^2):
+#   goal_velocity  -|v_x - v_goal|, v_goal ~ U[1, 3] m/s (the released code's range)
+#   rollover       dir * (angular velocity of the torso about y), dir +1 forward, -1 backward
+#   stand_up       torso height above its 0.7 m start (the rootz slide), as the released code
+# Stationary as in the paper: the task is fixed for the episode. trigger.mode: time makes
+# it non-stationary (switches between base tasks); eval runs with and without switches.
+# One format for both front ends: the launch files load this file as the node's private
+# parameters, the ROS-free tools read it with yaml-cpp. Units: SI.
+env:
+  robot: half_cheetah         # models/half_cheetah.xml
+  episode_length: 200          # steps of 0.05 s, then truncated
+  frame_skip: 5               # physics steps (0.01 s) per env step
+  ctrl_cost_weight: 0.05      # reward -= weight * sum(a^2)
+  reset_noise:
+    qpos: 0.1                 # qpos += U(-0.1, 0.1)
+    qvel: 0.1                 # qvel += 0.1 * N(0, 1)
+  tasks:
+    # Base tasks drawn uniformly, then a task inside the base task: rollover +1/-1 and
+    # stand-up are the same in both splits; the test split has new goal velocities.
+    base_tasks: [goal_velocity, rollover, stand_up]
+    low: 1.0                  # m/s, goal velocities
+    high: 3.0
+    num_train: 20             # goal velocities per split
+    num_test: 10
+    seed: 1                   # train and test task sets depend on this seed only
+  trigger:
+    mode: none                # none | time | location | command
+    min_interval_steps: 100   # time trigger: steps between changes, uniform
+    max_interval_steps: 300
+
+# Learning (cemrl_train, trainer_node). Settings of the released code (cemrl.md sec. 7)
+# except the encoder width: 200 (as PEARL) instead of 10 x input = 470, 5x cheaper.
+encoder:
+  hidden: [200, 200, 200]
+  num_classes: 3              # K base tasks
+  latent_dim: 1               # D
+  context_length: 10          # T transitions
+  learned_prior: false        # false: p(z|k) = N(k, prior_std^2)
+  prior_std: 0.5
+decoder:
+  hidden: [200, 200]
+reconstruction:
+  lr: 3.0e-4
+  batch_size: 256
+  max_steps: 5000             # per epoch, fewer with early stopping
+  alpha_kl: 1e-2              # weight of KL(q(z|c,k) || p(z|k)), as for directions
+  beta_kl: 1e-2               # weight of KL(q(y|c) || uniform)
+  validation_fraction: 0.2    # episodes held out for early stopping
+  patience: 500               # steps without a better validation loss
+sac:
+  hidden: [300, 300, 300]
+  lr: 3.0e-4
+  gamma: 0.99
+  tau: 5.0e-3
+train:
+  epochs: 100
+  seed: 0
+  buffer_capacity: 1000000
+  collect_episodes: 40         # per epoch, each on a random training task
+  sac_steps: 2000             # per epoch
+  sac_batch_size: 256
+  checkpoint_every: 1         # epochs
+  snapshot_buffer: true       # so that --resume continues with the same data
+eval:
+  episodes: 6                 # on test tasks, with task switches and again without
+  switching: {mode: time, min_interval_steps: 100, max_interval_steps: 200}
+  tolerance: 0.3              # m/s: settled after a change (goal-velocity ticks only)
+# Ablations of the z the policy sees (paper 7.2), in training and evaluation:
+# z_noise_std: 5.0 adds N(0, 5^2); constant_z: true feeds z = 0.
+ablation:
+  z_noise_std: 0.0
+  constant_z: false
+  seed: 0
