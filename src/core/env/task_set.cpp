@@ -1,5 +1,6 @@
 #include "cemrl/env/task_set.h"
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
