@@ -1,5 +1,6 @@
 #include "cemrl_ros/sim_node.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <geometry_msgs/TransformStamped.h>
@@ -66,9 +67,12 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
   diagnostics_.add("simulation", this, &SimNode::diagnose);
   action_ = Eigen::VectorXd::Zero(env_->actionDim());
 
-  ROS_INFO("sim: %s, %s mode, task %s, trigger %s, %d steps/episode, dt %.3f s",
-           env_->config().robot.c_str(), mode.c_str(),
-           cemrl::toString(env_->config().tasks.family).c_str(),
+  std::string families;
+  for (const cemrl::TaskFamily f : env_->config().tasks.baseTasks()) {
+    families += (families.empty() ? "" : "+") + cemrl::toString(f);
+  }
+  ROS_INFO("sim: %s, %s mode, tasks %s, trigger %s, %d steps/episode, dt %.3f s",
+           env_->config().robot.c_str(), mode.c_str(), families.c_str(),
            cemrl::toString(env_->config().trigger.mode).c_str(),
            env_->config().episode_length, env_->dt());
 }
@@ -230,10 +234,12 @@ void SimNode::logStatus(const cemrl::Transition& t) {
   if ((now - last_status_).toSec() < status_period_) return;
   last_status_ = now;
   const bool velocity = t.task.family == cemrl::TaskFamily::GoalVelocity;
+  std::string task = t.task.name();  // "goal velocity", "rollover", "stand up", ...
+  std::replace(task.begin(), task.end(), '_', ' ');
   ROS_INFO("episode %lu step %4d | %s %+.2f%s | velocity %+.2f m/s | reward %+.3f | return %.1f",
-           static_cast<unsigned long>(t.episode), t.step,
-           velocity ? "goal velocity" : "goal direction", t.task.params[0],
-           velocity ? " m/s" : "", t.forward_velocity, t.reward, episode_return_);
+           static_cast<unsigned long>(t.episode), t.step, task.c_str(),
+           t.task.params.empty() ? 0.0 : t.task.params[0], velocity ? " m/s" : "",
+           t.forward_velocity, t.reward, episode_return_);
 }
 
 void SimNode::onAction(const Action::ConstPtr& msg) {
