@@ -45,8 +45,11 @@ source "$ws/devel/setup.bash"
 set -u
 export ROS_HOME=${ROS_HOME:-$out/ros_home}
 rm -f "$out/graph.bag"
+# The run's own env section (task family, observation layout) for the sim.
+run_config=
+[ -f "$run/config.yaml" ] && run_config=$run/config.yaml
 timeout -s INT 50 roslaunch cemrl_ros cheetah_nonstationary.launch \
-  checkpoint:="$run/model.ckpt" status_period:=5 >"$out/graph_launch.log" 2>&1 &
+  checkpoint:="$run/model.ckpt" ${run_config:+config:="$run_config"} status_period:=5 >"$out/graph_launch.log" 2>&1 &
 launch=$!
 sleep 3
 timeout -s INT 45 rosbag record -O "$out/graph.bag" transition belief >/dev/null 2>&1 || true
