@@ -13,7 +13,7 @@
   <arg name="ns" default="/" doc="namespace of the robot and its trainer, e.g. robot_1 (/: none)"/>
   <arg name="controller" default="gait"
        doc="what answers the transitions: gait (open-loop gait_node, until a policy is trained) or policy (inference_node + policy_node sampling actions, hot-reloading the trainer's checkpoints)"/>
-  <arg name="resume" default="false" doc="continue from out_dir's checkpoint and buffer snapshot"/>
+  <arg name="resume" default="false" doc="continue from out_dir's checkpoint (it holds the replay buffer)"/>
   <arg name="seed" default="0" doc="sim: seed of episode k is seed + k"/>
   <arg name="task_split" default="train" doc="sim: draw tasks from the train or test task set"/>
   <arg name="trigger" default="" doc="sim: override the config's trigger mode: none, time, location, command (empty: keep)"/>

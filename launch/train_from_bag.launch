@@ -12,7 +12,7 @@
   <arg name="out_dir" default=""
        doc="trainer output directory (model.ckpt, checkpoint.ckpt, progress.csv); empty: the node's default ~/.ros/cemrl_trainer"/>
   <arg name="ns" default="/" doc="namespace of the trainer (its checkpoint topic and services)"/>
-  <arg name="resume" default="false" doc="continue from out_dir's checkpoint and buffer snapshot"/>
+  <arg name="resume" default="false" doc="continue from out_dir's checkpoint (it holds the replay buffer)"/>
   <arg name="transitions_per_update" default="4000" doc="new transitions between two updates"/>
   <arg name="min_transitions" default="1000" doc="transitions in the buffer before the first update"/>
   <arg name="max_updates" default="0" doc="stop updating after this many (0: no limit)"/>

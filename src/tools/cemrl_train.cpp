@@ -26,9 +26,9 @@ int main(int argc, char** argv) {
   int epochs = -1;
   app.add_option("--config", config_path, "YAML config (env, encoder, decoder, "
                  "reconstruction, sac, train, eval sections)")->required()->check(CLI::ExistingFile);
-  app.add_option("--out", out_dir, "output directory: checkpoint.ckpt, model.ckpt, "
-                 "buffer.snapshot, progress.csv")->required();
-  app.add_flag("--resume", resume, "continue from the checkpoint and buffer snapshot in --out");
+  app.add_option("--out", out_dir, "output directory: checkpoint.ckpt (with the "
+                 "replay buffer), model.ckpt, progress.csv")->required();
+  app.add_flag("--resume", resume, "continue from the checkpoint in --out");
   app.add_option("--epochs", epochs, "override train.epochs (total, counting resumed epochs)");
   CLI11_PARSE(app, argc, argv);
 

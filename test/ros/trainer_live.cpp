@@ -282,7 +282,7 @@ TEST_F(TrainerLive, CountsTransitionsOfBothRobots) {
   EXPECT_EQ(d2->env_steps, c1.env_steps);
 }
 
-// The buffer snapshot saved with a checkpoint links each transition to its predecessor
+// The buffer saved in a checkpoint links each transition to its predecessor
 // in the same episode of the same robot: every link continues the state (s of a step is
 // s' of the one before). Episodes of robot_1 and robot_2 with the same number must not
 // be linked to each other even when their steps arrive interleaved. The sims rarely
@@ -325,7 +325,7 @@ TEST_F(TrainerLive, KeepsTheRobotsEpisodesApart) {
   cemrl::ReplayBuffer buffer(config.train.buffer_capacity, static_cast<int>(kStateDim),
                              static_cast<int>(kActionDim), config.encoder.latent_dim);
   ASSERT_NO_THROW(buffer.deserialize(
-      cemrl::Checkpoint::load(world().out_dir + "/buffer.snapshot").bytes("buffer")));
+      cemrl::Checkpoint::load(world().out_dir + "/checkpoint.ckpt").bytes("trainer.buffer")));
   ASSERT_GT(buffer.size(), 0);
 
   std::vector<int> slots(buffer.size());

@@ -33,15 +33,17 @@ struct EpochLog {
 // updates, evaluate. Everything random derives from config.train.seed, so a run is a
 // function of its config (and, when resumed, of the checkpoint it resumed from).
 //
-// Output directory: checkpoint.ckpt (everything needed to resume), model.ckpt (weights
-// only, what the nodes and cemrl_eval load), buffer.snapshot (the replay buffer, when
-// train.snapshot_buffer), progress.csv (one row per epoch), config.yaml.
+// Output directory: checkpoint.ckpt (everything needed to resume, the replay buffer too
+// when train.snapshot_buffer), model.ckpt (weights only, what the nodes and cemrl_eval
+// load), progress.csv (one row per epoch), config.yaml. Runs of older versions kept the
+// buffer in a separate buffer.snapshot; resume still reads it.
 class CemrlTrainer {
  public:
   CemrlTrainer(const CemrlConfig& config, std::string out_dir);
 
-  // Continues from out_dir's checkpoint and buffer snapshot. Throws std::runtime_error
-  // when they are missing, corrupted, or belong to another config.
+  // Continues from out_dir's checkpoint (and, for an older run, its buffer.snapshot).
+  // Throws std::runtime_error when they are missing, corrupted, out of step with each
+  // other, or belong to another config.
   void resume();
   // Epochs until config.train.epochs; on_epoch after each one (progress display).
   void run(const std::function<void(const EpochLog&)>& on_epoch = nullptr);

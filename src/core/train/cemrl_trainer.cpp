@@ -16,7 +16,9 @@ namespace fs = std::filesystem;
 namespace {
 constexpr const char* kCheckpoint = "checkpoint.ckpt";
 constexpr const char* kModel = "model.ckpt";
-constexpr const char* kBuffer = "buffer.snapshot";
+constexpr const char* kBufferSection = "trainer.buffer";  // inside checkpoint.ckpt
+// Where runs before the buffer moved into checkpoint.ckpt kept it; still read on resume.
+constexpr const char* kLegacyBuffer = "buffer.snapshot";
 constexpr const char* kCsv = "progress.csv";
 
 std::string rngState(const std::mt19937_64& rng) {
@@ -44,7 +46,7 @@ CemrlTrainer::CemrlTrainer(const CemrlConfig& config, std::string out_dir)
   fs::create_directories(out_dir_);
   // A run killed while saving leaves "<file>.tmp.<pid>" behind: clear those of dead
   // writers before this run writes (a live writer's are kept).
-  for (const char* f : {kCheckpoint, kModel, kBuffer}) {
+  for (const char* f : {kCheckpoint, kModel, kLegacyBuffer}) {
     Checkpoint::removeStaleTemporaries(out_dir_ + "/" + f);
   }
   std::ofstream(out_dir_ + "/config.yaml") << config.yaml << "\n";
@@ -184,13 +186,6 @@ void CemrlTrainer::appendCsv(const EpochLog& log) {
 
 void CemrlTrainer::saveCheckpoint() {
   ++model_->version;
-  // Buffer first: the checkpoint names the buffer state it goes with, so a crash
-  // between the two writes is detected on resume instead of mixing states.
-  if (config_.train.snapshot_buffer) {
-    Checkpoint snapshot;
-    snapshot.putBytes("buffer", buffer_->serialize());
-    snapshot.save(out_dir_ + "/" + kBuffer);
-  }
   Checkpoint weights;
   model_->write(weights, false);
   weights.save(out_dir_ + "/" + kModel);
@@ -203,7 +198,15 @@ void CemrlTrainer::saveCheckpoint() {
   full.putText("trainer.rng", rngState(rng_));
   full.putInt("trainer.episodes_collected", static_cast<int64_t>(episodes_collected_));
   full.putInt("trainer.buffer_total", static_cast<int64_t>(buffer_->totalAdded()));
+  // The replay buffer goes into the same file: one rename commits everything resume
+  // needs, so a kill at any moment leaves the previous state or the new one, never a
+  // checkpoint and a buffer of different epochs.
+  if (config_.train.snapshot_buffer) full.putBytes(kBufferSection, buffer_->serialize());
   full.save(out_dir_ + "/" + kCheckpoint);
+  // A separate buffer.snapshot (runs before the buffer moved into the checkpoint) is
+  // stale now; resume ignores it beside a checkpoint that holds the buffer.
+  std::error_code ignored;
+  fs::remove(out_dir_ + "/" + kLegacyBuffer, ignored);
 }
 
 void CemrlTrainer::resume() {
@@ -220,12 +223,29 @@ void CemrlTrainer::resume() {
                                                env_->observationDim(), env_->actionDim(),
                                                config_.encoder.latent_dim);
   if (config_.train.snapshot_buffer) {
-    const Checkpoint snapshot = Checkpoint::load(out_dir_ + "/" + kBuffer);
-    try {
-      buffer->deserialize(snapshot.bytes("buffer"));
-    } catch (const std::runtime_error& e) {
-      throw std::runtime_error("cannot resume: buffer snapshot: " + std::string(e.what()));
+    if (full.has(kBufferSection)) {
+      try {
+        buffer->deserialize(full.bytes(kBufferSection));
+      } catch (const std::runtime_error& e) {
+        throw std::runtime_error("cannot resume from '" + path + "': " + kBufferSection + ": " +
+                                 e.what());
+      }
+    } else {
+      // A checkpoint of a run from before the buffer moved inside: its buffer is the
+      // separate buffer.snapshot, written just before the checkpoint.
+      const std::string legacy = out_dir_ + "/" + kLegacyBuffer;
+      if (!fs::exists(legacy)) {
+        throw std::runtime_error("cannot resume from '" + path + "': it holds no replay buffer (" +
+                                 kBufferSection + ") and there is no " + legacy +
+                                 " of an older run either");
+      }
+      try {
+        buffer->deserialize(Checkpoint::load(legacy).bytes("buffer"));
+      } catch (const std::runtime_error& e) {
+        throw std::runtime_error("cannot resume: buffer snapshot: " + std::string(e.what()));
+      }
     }
+    // Also catches an old-style run killed between its two writes.
     if (buffer->totalAdded() != buffer_total) {
       throw std::runtime_error("cannot resume: the buffer snapshot holds " +
                                std::to_string(buffer->totalAdded()) +

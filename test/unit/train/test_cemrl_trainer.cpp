@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "cemrl/io/checkpoint.h"
 #include "cemrl/train/cemrl_trainer.h"
 
 namespace cemrl {
@@ -25,6 +26,22 @@ std::string freshDir(const std::string& name) {
   const std::string dir = testing::TempDir() + "cemrl_trainer_" + name;
   std::filesystem::remove_all(dir);
   return dir;
+}
+
+// A copy of `in` without section `drop` (to build checkpoints of older layouts).
+Checkpoint withoutSection(const Checkpoint& in, const std::string& drop) {
+  Checkpoint out;
+  for (const std::string& name : in.names()) {
+    if (name == drop) continue;
+    switch (in.type(name)) {
+      case Checkpoint::Type::Text: out.putText(name, in.text(name)); break;
+      case Checkpoint::Type::Int: out.putInt(name, in.integer(name)); break;
+      case Checkpoint::Type::Double: out.putDouble(name, in.real(name)); break;
+      case Checkpoint::Type::Floats: out.putFloats(name, in.floats(name)); break;
+      case Checkpoint::Type::Bytes: out.putBytes(name, in.bytes(name)); break;
+    }
+  }
+  return out;
 }
 
 std::vector<float> allWeights(CemrlModel& model) {
@@ -58,10 +75,12 @@ TEST(CemrlTrainer, WritesCheckpointsThatLoadAndCsv) {
   const std::string dir = freshDir("files");
   CemrlTrainer trainer(config, dir);
   trainer.run();
-  for (const char* f : {"checkpoint.ckpt", "model.ckpt", "buffer.snapshot", "progress.csv",
-                        "config.yaml"}) {
+  for (const char* f : {"checkpoint.ckpt", "model.ckpt", "progress.csv", "config.yaml"}) {
     EXPECT_TRUE(std::filesystem::exists(dir + "/" + f)) << f;
   }
+  // The buffer is inside the checkpoint (one rename commits it with the rest).
+  EXPECT_FALSE(std::filesystem::exists(dir + "/buffer.snapshot"));
+  EXPECT_TRUE(Checkpoint::load(dir + "/checkpoint.ckpt").has("trainer.buffer"));
   auto loaded = CemrlModel::load(dir + "/model.ckpt");
   EXPECT_EQ(allWeights(*loaded), allWeights(trainer.model()));
   EXPECT_EQ(loaded->version, 2u);
@@ -105,8 +124,65 @@ TEST(CemrlTrainer, ResumeRefusesOtherConfigsAndMissingFiles) {
   CemrlConfig other = CemrlConfig::fromText(std::string(kTinyConfig) + "\n# changed\n");
   other.yaml += "x";
   EXPECT_THROW(CemrlTrainer(other, dir).resume(), std::runtime_error);
-  std::filesystem::remove(dir + "/buffer.snapshot");
-  EXPECT_THROW(CemrlTrainer(config, dir).resume(), std::runtime_error);
+  // A checkpoint without its buffer and no older buffer.snapshot either: refused.
+  const std::string path = dir + "/checkpoint.ckpt";
+  withoutSection(Checkpoint::load(path), "trainer.buffer").save(path);
+  try {
+    CemrlTrainer(config, dir).resume();
+    ADD_FAILURE() << "resumed without a replay buffer";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("holds no replay buffer"), std::string::npos) << e.what();
+  }
+}
+
+// Runs of older versions wrote the buffer to buffer.snapshot before checkpoint.ckpt:
+// they still resume, exactly, and a kill between those two writes is refused clearly.
+TEST(CemrlTrainer, ResumesOlderRunsWithASeparateBufferSnapshot) {
+  const CemrlConfig config = CemrlConfig::fromText(kTinyConfig);
+  CemrlTrainer straight(config, freshDir("legacy_straight"));
+  straight.run();
+
+  const std::string dir = freshDir("legacy");
+  const std::string path = dir + "/checkpoint.ckpt", legacy = dir + "/buffer.snapshot";
+  {
+    CemrlTrainer part(config, dir);
+    part.runEpoch();
+    part.saveCheckpoint();
+  }
+  // Rewrite the run in the old layout.
+  const Checkpoint full = Checkpoint::load(path);
+  Checkpoint snapshot;
+  snapshot.putBytes("buffer", full.bytes("trainer.buffer"));
+  snapshot.save(legacy);
+  withoutSection(full, "trainer.buffer").save(path);
+
+  {
+    // Out of step: a snapshot of another transition count (a kill between the writes).
+    ReplayBuffer other(config.train.buffer_capacity, straight.buffer().obsDim(),
+                       straight.buffer().actionDim(), config.encoder.latent_dim);
+    Checkpoint stale;
+    stale.putBytes("buffer", other.serialize());
+    stale.save(legacy + ".stale");
+    std::filesystem::rename(legacy, legacy + ".good");
+    std::filesystem::rename(legacy + ".stale", legacy);
+    try {
+      CemrlTrainer(config, dir).resume();
+      ADD_FAILURE() << "resumed with a buffer snapshot out of step with the checkpoint";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("interrupted between writes"), std::string::npos)
+          << e.what();
+    }
+    std::filesystem::rename(legacy + ".good", legacy);
+  }
+
+  CemrlTrainer resumed(config, dir);
+  resumed.resume();
+  EXPECT_EQ(resumed.epoch(), 1);
+  resumed.run();
+  EXPECT_EQ(allWeights(resumed.model()), allWeights(straight.model()));
+  // Saved in the new layout; the old snapshot is gone.
+  EXPECT_TRUE(Checkpoint::load(path).has("trainer.buffer"));
+  EXPECT_FALSE(std::filesystem::exists(legacy));
 }
 
 TEST(CemrlConfig, ShippedConfigsLoad) {

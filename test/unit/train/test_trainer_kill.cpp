@@ -1,12 +1,11 @@
 // kill -9 of a training run at random moments (seeded), many trials: a forked child runs
-// a tiny CemrlTrainer that writes buffer.snapshot, model.ckpt and checkpoint.ckpt every
-// epoch and announces each epoch that returned. After each kill:
+// a tiny CemrlTrainer that writes model.ckpt and checkpoint.ckpt (with the replay buffer
+// inside) every epoch and announces each epoch that returned. After each kill:
 // - model.ckpt and checkpoint.ckpt always load (or are absent before the first save),
 //   of the last announced version or of the one being written;
-// - resume() works, unless the kill fell between the buffer snapshot and the checkpoint
-//   (seen independently: the snapshot holds another transition count than the checkpoint
-//   says), where it must fail with a clear error; a checkpoint that holds the buffer
-//   itself must always resume;
+// - the checkpoint holds the buffer, of exactly the transition count it names, and
+//   resume() works: every kill is resumable (no buffer.snapshot beside it to fall out
+//   of step with);
 // - a resumed run trains on and saves again;
 // - the temporaries a kill leaves are found and removed by removeStaleTemporaries.
 #include <signal.h>
@@ -31,7 +30,7 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr int kTrials = 16;
-const char* kFiles[] = {"buffer.snapshot", "model.ckpt", "checkpoint.ckpt"};
+const char* kFiles[] = {"model.ckpt", "checkpoint.ckpt"};
 
 // As test_cemrl_trainer.cpp's tiny config, without evaluation and with a checkpoint
 // every epoch, for as many epochs as the test lets it live.
@@ -68,11 +67,11 @@ int64_t readLast(int fd, int64_t last) {
   return last;
 }
 
-TEST(TrainerKill, CheckpointsLoadAndResumeWorksOrSaysWhy) {
+TEST(TrainerKill, CheckpointsLoadAndEveryKillResumes) {
   const CemrlConfig config = CemrlConfig::fromText(kConfig);
   const std::string dir = testing::TempDir() + "cemrl_trainer_kill_" + std::to_string(::getpid());
   std::mt19937 rng(77);
-  int resumed = 0, refused_between = 0, before_first = 0, temporaries = 0;
+  int resumed = 0, before_first = 0, temporaries = 0;
   double epoch_ms = 0;
   for (int trial = 0; trial < kTrials; ++trial) {
     fs::remove_all(dir);
@@ -133,30 +132,23 @@ TEST(TrainerKill, CheckpointsLoadAndResumeWorksOrSaysWhy) {
     EXPECT_TRUE(model->version == full_version || model->version == full_version + 1)
         << "model.ckpt " << model->version << ", checkpoint.ckpt " << full_version;
 
-    // Between the writes: the snapshot is newer than the checkpoint.
+    // The buffer is in the checkpoint, of the count the checkpoint names (read here
+    // independently of resume()), and nothing separate is left to disagree with it.
+    EXPECT_FALSE(fs::exists(dir + "/buffer.snapshot"));
     CemrlTrainer trainer(config, dir);
+    ASSERT_TRUE(full.has("trainer.buffer"));
     ReplayBuffer probe(config.train.buffer_capacity, trainer.buffer().obsDim(),
                        trainer.buffer().actionDim(), config.encoder.latent_dim);
-    // (A checkpoint that holds the buffer itself, section "trainer.buffer", cannot be
-    // out of step with it.)
-    bool between = false;
-    if (!full.has("trainer.buffer")) {
-      probe.deserialize(Checkpoint::load(dir + "/buffer.snapshot").bytes("buffer"));
-      between = probe.totalAdded() != static_cast<uint64_t>(full.integer("trainer.buffer_total"));
+    probe.deserialize(full.bytes("trainer.buffer"));
+    EXPECT_EQ(probe.totalAdded(), static_cast<uint64_t>(full.integer("trainer.buffer_total")));
+    EXPECT_GT(probe.totalAdded(), 0u);
+    try {
+      trainer.resume();
+    } catch (const std::runtime_error& e) {
+      FAIL() << "a kill left a run that does not resume: " << e.what();
     }
-    if (between) {
-      try {
-        trainer.resume();
-        ADD_FAILURE() << "resume accepted a snapshot newer than its checkpoint";
-      } catch (const std::runtime_error& e) {
-        EXPECT_NE(std::string(e.what()).find("interrupted between writes"), std::string::npos)
-            << e.what();
-      }
-      ++refused_between;
-      continue;
-    }
-    ASSERT_NO_THROW(trainer.resume());
     EXPECT_EQ(trainer.model().version, static_cast<uint32_t>(full_version));
+    EXPECT_EQ(trainer.buffer().totalAdded(), probe.totalAdded());
     ++resumed;
     // The first few resumed runs go on: one more epoch, saved and loadable.
     if (resumed <= 2) {
@@ -166,8 +158,9 @@ TEST(TrainerKill, CheckpointsLoadAndResumeWorksOrSaysWhy) {
   }
   std::cout << "[ kills    ] " << kTrials << " kills of a training run (epoch " << epoch_ms
             << " ms): before the first checkpoint " << before_first << ", resumed " << resumed
-            << ", refused (killed between buffer and checkpoint writes) " << refused_between
             << "; temporaries left and removed " << temporaries << std::endl;
+  // Every kill after the first checkpoint resumed (the loop fails the test otherwise).
+  EXPECT_EQ(resumed + before_first, kTrials);
   EXPECT_GT(resumed, 0);
   fs::remove_all(dir);
 }
