@@ -39,7 +39,7 @@ readers="src/core/io/checkpoint.cpp src/core/io/crc32.cpp src/core/io/config_rea
   src/core/train/cemrl_config.cpp src/core/env/env_config.cpp src/core/env/task.cpp
   src/core/model/cemrl_model.cpp src/core/data/replay_buffer.cpp src/core/data/normalizer.cpp
   src/core/nn/adam.cpp src/core/model/task_inference.cpp src/core/data/context_window.cpp
-  src/ros/belief_conversions.cpp src/ros/transition_source.cpp"
+  src/ros/belief_conversions.cpp src/ros/transition_source.cpp src/ros/transition_wire_check.cpp"
 # Everything else the readers need: the robots and the networks (all of env/, model/,
 # nn/, data/, io/), never the trainer loop or the nodes.
 support() {

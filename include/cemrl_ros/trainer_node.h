@@ -18,7 +18,8 @@
 // Topics: subscribes each of ~transition_topics (cemrl_ros/Transition); publishes
 //   `checkpoint` (cemrl_ros/CheckpointInfo, latched) after every checkpoint.
 // Services: ~save_checkpoint (cemrl_ros/SaveCheckpoint).
-// Diagnostics: updates, env steps, received / rejected / skipped transitions, ETA.
+// Diagnostics: updates, env steps, received / rejected / skipped transitions, corrupt bag
+//   messages (refused before decoding, see bag_transition.h), ETA.
 
 #include <atomic>
 #include <condition_variable>
@@ -83,6 +84,7 @@ class TrainerNode {
   std::thread thread_;
 
   std::atomic<uint64_t> received_{0}, rejected_{0}, skipped_{0};
+  std::atomic<uint64_t> corrupt_{0};  // bag messages refused before decoding (also rejected)
   std::atomic<int> updates_{0};
   std::atomic<int> failed_updates_{0};
   std::atomic<uint64_t> env_steps_{0};

@@ -6,6 +6,7 @@
 #include <rosbag/view.h>
 
 #include "cemrl_ros/CheckpointInfo.h"
+#include "cemrl_ros/bag_transition.h"
 #include "cemrl_ros/string_list_param.h"
 
 namespace cemrl_ros {
@@ -112,16 +113,33 @@ void TrainerNode::readBags() {
         ROS_ERROR("trainer: bag '%s' has no messages on '%s'", bags_[i].c_str(), bag_topic_.c_str());
         continue;
       }
-      size_t count = 0;
+      size_t count = 0, corrupt = 0;
+      std::vector<uint8_t> scratch;
+      Transition msg;
+      std::string reason;
       for (const rosbag::MessageInstance& m : view) {
-        Transition::ConstPtr msg = m.instantiate<Transition>();
-        if (!msg) {
-          ROS_ERROR("trainer: bag '%s' topic '%s' holds %s, not cemrl_ros/Transition",
-                    bags_[i].c_str(), bag_topic_.c_str(), m.getDataType().c_str());
+        const BagDecode verdict = decodeBagTransition(m, scratch, msg, reason);
+        if (verdict == BagDecode::WrongType) {
+          ROS_ERROR("trainer: bag '%s' topic '%s' holds %s", bags_[i].c_str(), bag_topic_.c_str(),
+                    reason.c_str());
           break;
         }
-        stage(*msg, source, "bag " + bags_[i]);
+        if (verdict == BagDecode::Corrupt) {
+          // Counted and skipped: the messages around it may be good.
+          ++received_;
+          ++rejected_;
+          ++corrupt_;
+          ++corrupt;
+          ROS_ERROR_THROTTLE(5.0, "trainer: bag '%s': refused corrupt message %zu on '%s': %s",
+                             bags_[i].c_str(), count + corrupt, bag_topic_.c_str(),
+                             reason.c_str());
+          continue;
+        }
+        stage(msg, source, "bag " + bags_[i]);
         ++count;
+      }
+      if (corrupt > 0) {
+        ROS_ERROR("trainer: bag '%s': %zu corrupt message(s) refused", bags_[i].c_str(), corrupt);
       }
       ROS_INFO("trainer: read %zu transitions from '%s'", count, bags_[i].c_str());
     } catch (const rosbag::BagException& e) {
@@ -255,6 +273,7 @@ void TrainerNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   stat.add("received transitions", received_.load());
   stat.add("rejected transitions", rejected_.load());
   stat.add("skipped (reset markers, diverged)", skipped_.load());
+  stat.add("corrupt bag messages", corrupt_.load());
   stat.add("failed updates", failed_updates_.load());
   stat.add("last update (s)", last_update_seconds_.load());
 }

@@ -1,7 +1,9 @@
 // libFuzzer target: the message-to-core conversions the inference, policy and trainer
 // nodes apply to every message they receive (include/cemrl_ros/belief_conversions.h,
 // include/cemrl_ros/transition_source.h): transitionFromMsg, toBufferEntry,
-// beliefFromMsg, and toMsg(Belief) back through beliefFromMsg.
+// beliefFromMsg, and toMsg(Belief) back through beliefFromMsg; and transitionWireFits
+// (include/cemrl_ros/transition_wire_check.h), the check trainer_node's bag reader
+// applies to a Transition's bytes before decoding them.
 //
 // Input: byte 0 picks the mode, bytes 1..4 the model's dimensions (obs 1..32, action
 // 1..16, classes 1..4, latent 1..4); the rest is
@@ -16,10 +18,12 @@
 //
 // ROS's decoder resizes each array to the length in the message before it checks that
 // the bytes are there (ros/serialization.h, VectorSerializer::read), so 4 corrupted bytes
-// make it allocate and zero up to 32 GiB. Mode 4/5 first checks every declared length
-// against the bytes left (wireLengthsFit below, which trainer_node's bag reader should
-// apply before instantiate(): see the fuzz report); FUZZ_ROS_UNGUARDED=1 skips that
-// check to show the problem (regressions/fuzz_msg_conversions/ros_vector_resize_*).
+// make it allocate and zero up to 32 GiB. Mode 4 guards the decoder with the package's
+// transitionWireFits, which must agree with wireLengthsFit below (written independently
+// here) and let through only what ROS decodes; mode 5 guards TaskBelief with
+// wireLengthsFit (the nodes get beliefs from roscpp, not from bags).
+// FUZZ_ROS_UNGUARDED=1 skips the guard to show the problem
+// (regressions/fuzz_msg_conversions/ros_vector_resize_*).
 #include <cmath>
 #include <cstdlib>
 #include <limits>
@@ -32,6 +36,7 @@
 #include "cemrl_ros/Transition.h"
 #include "cemrl_ros/belief_conversions.h"
 #include "cemrl_ros/transition_source.h"
+#include "cemrl_ros/transition_wire_check.h"
 #include "fuzz_util.h"
 
 namespace {
@@ -222,10 +227,23 @@ bool wireLengthsFit(const TaskBelief&, const uint8_t* p, size_t n) {
 
 // Decodes a message as rosbag's MessageInstance::instantiate and roscpp's subscription
 // do; false when ROS refuses the bytes (StreamOverrunException).
+// The guard: the package's own check for a Transition (checked against this file's),
+// this file's for a TaskBelief.
+bool guard(const Transition& msg, const std::vector<uint8_t>& bytes) {
+  std::string reason;
+  const bool fits = cemrl_ros::transitionWireFits(bytes.data(), bytes.size(), reason);
+  FUZZ_CHECK(fits == wireLengthsFit(msg, bytes.data(), bytes.size()));
+  FUZZ_CHECK(fits == reason.empty());
+  return fits;
+}
+bool guard(const TaskBelief& msg, const std::vector<uint8_t>& bytes) {
+  return wireLengthsFit(msg, bytes.data(), bytes.size());
+}
+
 template <typename M>
 bool decode(const std::vector<uint8_t>& bytes, M& msg) {
   static const bool unguarded = std::getenv("FUZZ_ROS_UNGUARDED") != nullptr;
-  const bool fits = wireLengthsFit(msg, bytes.data(), bytes.size());
+  const bool fits = guard(msg, bytes);
   if (!unguarded && !fits) return false;
   try {
     ros::serialization::IStream stream(const_cast<uint8_t*>(bytes.data()),
@@ -257,6 +275,7 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
   // wireLengthsFit follows these message definitions field by field.
   FUZZ_CHECK(std::string(ros::message_traits::MD5Sum<Transition>::value()) ==
              "fd9f501a45d15423189ae90feb993a43");
+  FUZZ_CHECK(std::string(cemrl_ros::kTransitionWireMd5) == "fd9f501a45d15423189ae90feb993a43");
   FUZZ_CHECK(std::string(ros::message_traits::MD5Sum<TaskBelief>::value()) ==
              "971406e5fa272688cf2970c9b54d92b2");
   return 0;

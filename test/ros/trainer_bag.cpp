@@ -3,7 +3,8 @@
 // with `roslaunch cemrl_ros train_from_bag.launch` (so the launch file's splitting of
 // `bags` is tested too) against rostest's master, its output in a log file:
 //   mixed: a missing path, a bag without the topic, the good bag, a truncated copy of it
-//   bad:   only bad ones (missing, no topic, wrong message type, not a bag, truncated)
+//   bad:   only bad ones (missing, no topic, wrong message type, not a bag, truncated, a
+//          transition whose state length was inflated to 8 GiB in the file)
 // The good bag holds three short episodes of an in-process cemrl::Environment (zero and
 // random actions) with their reset markers, one diverged step and another topic's
 // messages in between.
@@ -123,6 +124,31 @@ void writeBagWithWrongType(const std::string& path) {
   bag.close();
 }
 
+// One transition whose state array declares 2^30 doubles (8 GiB): ROS's decoder would
+// allocate them; the trainer must refuse the message from its bytes.
+void writeInflatedBag(const std::string& path, const cemrl::EnvConfig& config) {
+  const std::string marker = "inflated_7f3a";
+  {
+    cemrl::Environment env(config);
+    rosbag::Bag bag(path, rosbag::bagmode::Write);
+    Transition msg;
+    cemrl_ros::toMsg(env.reset(7), msg);
+    msg.reset = false;
+    msg.step = 1;
+    msg.header.stamp = ros::Time(100.0);
+    msg.header.frame_id = marker;
+    bag.write(kTopic, msg.header.stamp, msg);
+  }
+  std::string bytes = readText(path);
+  // After the frame_id: episode, step, reset (9 bytes), then the state length.
+  const size_t at = bytes.find(marker);
+  if (at == std::string::npos) throw std::runtime_error("marker not found in " + path);
+  const size_t prefix = at + marker.size() + 9;
+  const uint32_t huge = 1u << 30;
+  for (int i = 0; i < 4; ++i) bytes[prefix + i] = static_cast<char>(huge >> (8 * i));
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+}
+
 // A bag cut off in the middle, as a crashed recorder leaves it.
 void writeTruncated(const std::string& from, const std::string& to) {
   const std::string bytes = readText(from);
@@ -195,7 +221,7 @@ testing::AssertionResult reportsError(const std::string& log, const std::string&
 
 struct World {
   std::string dir, config;
-  std::string good, no_topic, wrong_type, not_a_bag, truncated, missing;
+  std::string good, no_topic, wrong_type, not_a_bag, truncated, inflated, missing;
   uint64_t learnable = 0;
   std::unique_ptr<Launch> mixed, bad;
   std::unique_ptr<trainer_test::Checkpoints> mixed_checkpoints, bad_checkpoints;
@@ -259,8 +285,9 @@ TEST_F(TrainerBag, ReportsBadBagsAndKeepsRunning) {
   EXPECT_TRUE(world().bad->running()) << "the trainer's launch ended";
 
   const std::string log = world().bad->log();
+  EXPECT_FALSE(linesWith(log, "corrupt message").empty()) << log;
   for (const std::string* bag : {&world().missing, &world().no_topic, &world().wrong_type,
-                                 &world().not_a_bag, &world().truncated}) {
+                                 &world().not_a_bag, &world().truncated, &world().inflated}) {
     EXPECT_TRUE(reportsError(log, *bag));
   }
   // And it still answers a second time.
@@ -291,12 +318,14 @@ int main(int argc, char** argv) {
     world.wrong_type = world.dir + "/wrong_type.bag";
     world.not_a_bag = world.dir + "/not_a_bag.bag";
     world.truncated = world.dir + "/truncated.bag";
+    world.inflated = world.dir + "/inflated.bag";
     world.missing = world.dir + "/missing.bag";
     world.learnable = writeGoodBag(world.good, env);
     writeBagWithoutTheTopic(world.no_topic, env);
     writeBagWithWrongType(world.wrong_type);
     std::ofstream(world.not_a_bag) << "this is not a bag file\n";
     writeTruncated(world.good, world.truncated);
+    writeInflatedBag(world.inflated, env);
 
     world.mixed_checkpoints = std::make_unique<trainer_test::Checkpoints>(nh, "/mixed/checkpoint");
     world.bad_checkpoints = std::make_unique<trainer_test::Checkpoints>(nh, "/bad/checkpoint");
@@ -316,7 +345,7 @@ int main(int argc, char** argv) {
     world.mixed = launch("mixed", world.missing + "," + world.no_topic + " " + world.good + "," +
                                       world.truncated);
     world.bad = launch("bad", world.missing + " " + world.no_topic + " " + world.wrong_type + " " +
-                                  world.not_a_bag + " " + world.truncated);
+                                  world.not_a_bag + " " + world.truncated + " " + world.inflated);
     g_world = &world;
     rc = RUN_ALL_TESTS();
   } catch (const std::exception& e) {
