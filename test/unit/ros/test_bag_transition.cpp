@@ -68,7 +68,8 @@ TEST(BagTransition, RefusesCorruptLengthsAndReadsOn) {
     bag.write("transition", ros::Time(103), make(3, "world"));
     std_msgs::String other;
     other.data = "not a transition";
-    bag.write("transition", ros::Time(104), other);
+    // Another topic: rosbag keeps one connection (one type) per topic in a bag.
+    bag.write("chatter", ros::Time(104), other);
   }
   inflateMarkedState(path, 0x40000000u);  // 8 GiB of doubles, were it believed
 
