@@ -29,6 +29,8 @@
   <depend>rosbag</depend>
   <depend>eigen</depend>
   <depend>yaml-cpp</depend>
+  <!-- find_package(urdfdom) in CMakeLists.txt: the unit tests parse the URDF twins. -->
+  <build_depend>urdfdom</build_depend>
   <!-- MuJoCo 2.2.2 (Debian libmujoco-dev) and CLI11 have no rosdep keys here;
        scripts/debian_packages.txt installs them. -->
   <exec_depend>robot_state_publisher</exec_depend>

@@ -13,7 +13,7 @@ namespace cemrl_ros {
 // and step): the controller of the demo until a trained policy exists.
 class GaitNode {
  public:
-  GaitNode(ros::NodeHandle nh, ros::NodeHandle pnh);
+  GaitNode(ros::NodeHandle nh, const ros::NodeHandle& pnh);
 
  private:
   void onTransition(const Transition::ConstPtr& msg);

@@ -54,7 +54,7 @@ namespace cemrl_ros {
 
 class InferenceNode {
  public:
-  InferenceNode(ros::NodeHandle nh, ros::NodeHandle pnh);
+  InferenceNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh);
   // Serves transitions until ROS shuts down.
   void run();
 

@@ -39,7 +39,8 @@ class ModelReloader {
       std::function<void(std::unique_ptr<cemrl::CemrlModel> model, const std::string& path)>;
 
   // `who` prefixes log messages ("inference", "policy").
-  ModelReloader(ros::NodeHandle nh, ros::NodeHandle pnh, std::string who, Install install);
+  ModelReloader(const ros::NodeHandle& nh, const ros::NodeHandle& pnh, std::string who,
+                Install install);
   ~ModelReloader();
   ModelReloader(const ModelReloader&) = delete;
   ModelReloader& operator=(const ModelReloader&) = delete;

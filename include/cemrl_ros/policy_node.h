@@ -64,7 +64,7 @@ namespace cemrl_ros {
 
 class PolicyNode {
  public:
-  PolicyNode(ros::NodeHandle nh, ros::NodeHandle pnh);
+  PolicyNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh);
   // Serves transitions and beliefs until ROS shuts down.
   void run();
 

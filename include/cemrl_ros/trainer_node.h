@@ -41,7 +41,7 @@ namespace cemrl_ros {
 
 class TrainerNode {
  public:
-  TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh);
+  TrainerNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh);
   ~TrainerNode();
 
  private:

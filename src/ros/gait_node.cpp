@@ -4,7 +4,7 @@
 
 namespace cemrl_ros {
 
-GaitNode::GaitNode(ros::NodeHandle nh, ros::NodeHandle pnh) {
+GaitNode::GaitNode(ros::NodeHandle nh, const ros::NodeHandle& pnh) {
   // Defaults from a grid search on the half-cheetah (frequency, amplitude, phases): a
   // bound with the front leg a quarter cycle behind the back leg, about 1.6 m/s.
   const double q = M_PI / 2;

@@ -5,7 +5,7 @@
 
 namespace cemrl_ros {
 
-InferenceNode::InferenceNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
+InferenceNode::InferenceNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh) : nh_(nh), pnh_(pnh) {
   ros::NodeHandle qnh(nh_);
   qnh.setCallbackQueue(&queue_);
   belief_pub_ = nh_.advertise<TaskBelief>("belief", 100);

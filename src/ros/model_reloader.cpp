@@ -5,8 +5,8 @@
 
 namespace cemrl_ros {
 
-ModelReloader::ModelReloader(ros::NodeHandle nh, ros::NodeHandle pnh, std::string who,
-                             Install install)
+ModelReloader::ModelReloader(const ros::NodeHandle& nh, const ros::NodeHandle& pnh,
+                             std::string who, Install install)
     : nh_(nh), pnh_(pnh), who_(std::move(who)), install_(std::move(install)) {}
 
 ModelReloader::~ModelReloader() {

@@ -23,7 +23,7 @@ void pushBounded(std::deque<T>& q, T value, size_t max) {
 }
 }  // namespace
 
-PolicyNode::PolicyNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
+PolicyNode::PolicyNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh) : nh_(nh), pnh_(pnh) {
   deterministic_ = pnh_.param("deterministic", true);
   belief_timeout_ = pnh_.param("belief_timeout", 0.1);
   const int seed = pnh_.param("seed", 0);

@@ -11,7 +11,7 @@
 
 namespace cemrl_ros {
 
-TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
+TrainerNode::TrainerNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh) : nh_(nh), pnh_(pnh) {
   std::string config_file;
   if (!pnh_.getParam("config_file", config_file) || config_file.empty()) {
     throw std::invalid_argument("~config_file is required (a YAML config as for cemrl_train)");

@@ -14,6 +14,8 @@ YAML::Node toYaml(const XmlRpc::XmlRpcValue& value) {
     case XmlRpc::XmlRpcValue::TypeString: return YAML::Node(static_cast<std::string>(v));
     case XmlRpc::XmlRpcValue::TypeArray: {
       YAML::Node out(YAML::NodeType::Sequence);
+      // Indexed: XmlRpcValue's begin()/end() walk a struct's members, not an array.
+      // NOLINTNEXTLINE(modernize-loop-convert)
       for (int i = 0; i < v.size(); ++i) out.push_back(toYaml(v[i]));
       return out;
     }

@@ -7,7 +7,9 @@
 
 #include "cemrl/train/evaluator.h"
 
-int main(int argc, char** argv) {
+namespace {
+
+int run(int argc, char** argv) {
   CLI::App app{"Evaluate a CEMRL checkpoint: deterministic policy, online task inference."};
   std::string checkpoint, trace_path;
   int episodes = 5;
@@ -60,4 +62,19 @@ int main(int argc, char** argv) {
     return 1;
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // Setting up the options can throw too (bad_alloc, CLI11's own errors): nothing may
+  // escape main, where it would end the program without a message.
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "cemrl_eval: %s\n", e.what());
+  } catch (...) {
+    std::fprintf(stderr, "cemrl_eval: unknown error\n");
+  }
+  return 1;
 }

@@ -17,9 +17,7 @@ std::string duration(double seconds) {
   return text;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   CLI::App app{"Train a CEMRL agent (encoder, decoder, SAC) on a config's environment."};
   std::string config_path, out_dir;
   bool resume = false;
@@ -67,4 +65,19 @@ int main(int argc, char** argv) {
     return 1;
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // Setting up the options can throw too (bad_alloc, CLI11's own errors): nothing may
+  // escape main, where it would end the program without a message.
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "cemrl_train: %s\n", e.what());
+  } catch (...) {
+    std::fprintf(stderr, "cemrl_train: unknown error\n");
+  }
+  return 1;
 }

@@ -34,7 +34,7 @@ struct TriggerConfig {
 
   // Keys of a trigger mapping; missing ones keep the values of `defaults`.
   static TriggerConfig fromYaml(const YAML::Node& node, const std::string& where,
-                                TriggerConfig defaults);
+                                const TriggerConfig& defaults);
 };
 
 // How the reset noise on qvel is drawn.

@@ -98,8 +98,9 @@ class Sac {
   explicit Sac(const SacConfig& config);
   Sac(const Sac&) = delete;
   Sac& operator=(const Sac&) = delete;
-  Sac(Sac&&) = default;
-  Sac& operator=(Sac&&) = default;
+  // noexcept: containers of Sac move it instead of copying (members are Eigen and std).
+  Sac(Sac&&) noexcept = default;
+  Sac& operator=(Sac&&) noexcept = default;
 
   // Actions in [-1, 1] (A x B) for inputs [s; z] ((O + D) x B): tanh(mean) when
   // deterministic, else a sample (rng is then used, A x B normal draws). The returned

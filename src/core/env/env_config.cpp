@@ -43,7 +43,8 @@ NoiseDistribution noiseDistributionFromString(const std::string& name) {
 }
 
 TriggerConfig TriggerConfig::fromYaml(const YAML::Node& node, const std::string& where,
-                                      TriggerConfig c) {
+                                      const TriggerConfig& defaults) {
+  TriggerConfig c = defaults;
   ConfigReader r(node, where);
   c.mode = triggerModeFromString(r.get("mode", toString(c.mode)));
   c.min_interval_steps = r.get("min_interval_steps", c.min_interval_steps);

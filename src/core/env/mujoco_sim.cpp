@@ -49,7 +49,7 @@ void MujocoSim::forward() { mj_forward(model_, data_); }
 
 int MujocoSim::warningCount() const {
   int total = 0;
-  for (int i = 0; i < mjNWARNING; ++i) total += data_->warning[i].number;
+  for (const mjWarningStat& w : data_->warning) total += w.number;
   return total;
 }
 
