@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # One entry point for users and CI. On a fresh Debian 12 machine, as root:
 #   scripts/cemrl.sh demo   install packages, build, run the non-stationary cheetah
-#   scripts/cemrl.sh test   install packages, build, run every test and the fuzzers
-#                           (non-zero on failure)
+#   scripts/cemrl.sh test   install packages, build, run every test, the fuzzers and
+#                           the sanitizer build (non-zero on failure; CEMRL_SANITIZE=0
+#                           skips the sanitizer build, about 15 min on 2 cores)
 #   scripts/cemrl.sh build  install packages and build only
 #   scripts/cemrl.sh bench [CKPT]  build, run the benchmarks in bench/ (the full graph on
 #                           the shipped weights or on CKPT)
@@ -93,11 +94,23 @@ cmd=${1:-help}
 case "$cmd" in
   build) install_packages; build ;;
   test)
-    install_packages; build; ros_env; run_tests
+    install_packages; build
+    # In a subshell: the sanitizer workspace below must not get this one as an underlay
+    # (a program it lacks would be found here, uninstrumented).
+    (ros_env; run_tests)
     # Every reader of outside data, fuzzed for a bounded time (FUZZ_SECONDS per target,
     # 20 by default; 0 replays the corpus and the crash regressions only).
     log "fuzzing (scripts/fuzz.sh)"
-    CEMRL_WS=$ws "$repo/scripts/fuzz.sh" ;;
+    CEMRL_WS=$ws "$repo/scripts/fuzz.sh"
+    # The core, the nodes, a subset of the unit tests and the lockstep loop under ASan +
+    # UBSan (scripts/sanitize.sh --ci: its own workspace, -O1). On by default (CI runs
+    # exactly this command); CEMRL_SANITIZE=0 skips it on a developer's machine.
+    if [ "${CEMRL_SANITIZE:-1}" != 0 ]; then
+      log "sanitizers (scripts/sanitize.sh --ci)"
+      CEMRL_ASAN_WS=${CEMRL_ASAN_WS:-$ws/asan_ci} CEMRL_JOBS=$jobs "$repo/scripts/sanitize.sh" --ci
+    else
+      log "CEMRL_SANITIZE=0: sanitizer build skipped"
+    fi ;;
   demo)
     install_packages; build; ros_env; shift
     log "roslaunch cemrl_ros cheetah_nonstationary.launch $* (Ctrl-C stops)"
