@@ -32,9 +32,7 @@ std::vector<Variant> variants(const std::string& which, const cemrl::CemrlConfig
   return {{"normal encoder", none}, {noise.describe(), noise}, {constant.describe(), constant}};
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   CLI::App app{"Evaluate a CEMRL checkpoint: deterministic policy, online task inference."};
   std::string checkpoint, trace_path, ablation = "config";
   int episodes = 5;
@@ -127,4 +125,19 @@ int main(int argc, char** argv) {
     return 1;
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // Setting up the options can throw too (bad_alloc, CLI11's own errors): nothing may
+  // escape main, where it would end the program without a message.
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "cemrl_eval: %s\n", e.what());
+  } catch (...) {
+    std::fprintf(stderr, "cemrl_eval: unknown error\n");
+  }
+  return 1;
 }
