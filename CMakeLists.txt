@@ -107,6 +107,10 @@ if(CATKIN_ENABLE_TESTING)
       target_link_libraries(${area}_${name} cemrl_ros)
     endif()
   endforeach()
+  # The pearl-mode test runs the real cemrl_eval on the checkpoint it trains.
+  if(TARGET train_test_pearl_mode)
+    add_dependencies(train_test_pearl_mode cemrl_eval)
+  endif()
 
   # test/ros/<name>.test with a test/ros/<name>.cpp is a rostest driven by that gtest
   # node; a .test without one (hztest and the like) runs as it is.

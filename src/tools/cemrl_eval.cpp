@@ -1,8 +1,12 @@
 // cemrl_eval --checkpoint <file> [--episodes N] [--no-switch] [--seed S] [--trace csv]
 //            [--ablation config|none|noise|constant|all] [--z-noise-std 5]
+//            [--few-shot-episodes N]
 // Zero-shot evaluation of a trained agent on the test tasks of its config. --ablation
 // replaces the z the policy sees at evaluation time (paper 7.2); `all` evaluates the
 // normal encoder, z noise and constant z on the same episodes and prints the drops.
+// A checkpoint trained in pearl mode (train.context_mode: pearl) also gets PEARL's
+// few-shot protocol on --episodes test tasks: N episodes per task, the posterior of each
+// from the earlier ones, the last reported (next to the zero-shot numbers above it).
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -11,6 +15,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cemrl/train/evaluator.h"
+#include "cemrl/train/few_shot_evaluator.h"
 
 namespace {
 
@@ -41,6 +46,7 @@ int main(int argc, char** argv) {
   bool no_switch = false;
   uint64_t seed = 1000000;
   double noise_std = 5.0;
+  int few_shot_episodes = 0;
   app.add_option("--checkpoint", checkpoint, "model.ckpt or checkpoint.ckpt")->required();
   app.add_option("--episodes", episodes, "episodes on test tasks")->check(CLI::PositiveNumber);
   app.add_flag("--no-switch", no_switch, "keep the task fixed inside each episode");
@@ -53,6 +59,10 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"config", "none", "noise", "constant", "all"}));
   app.add_option("--z-noise-std", noise_std, "std of the noise ablation (paper: 5)")
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--few-shot-episodes", few_shot_episodes,
+                 "pearl-mode checkpoints: episodes per test task in the few-shot protocol "
+                 "(default: the config's eval.few_shot_episodes)")
+      ->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -120,6 +130,20 @@ int main(int argc, char** argv) {
           }
           std::printf("\n");
         }
+      }
+    }
+    if (config.train.context_mode == cemrl::ContextMode::Pearl) {
+      const int n = few_shot_episodes > 0 ? few_shot_episodes : config.eval.few_shot_episodes;
+      cemrl::FewShotEvaluator few_shot(config, *model);
+      const cemrl::FewShotStats s = few_shot.run(episodes, n, seed);
+      std::printf("few-shot (PEARL protocol, pearl mode): %d test tasks x %d episodes, "
+                  "posterior from the earlier episodes of the task\n", s.tasks, n);
+      std::printf("  mean return by episode:");
+      for (double r : s.mean_return_by_episode) std::printf(" %9.1f", r);
+      std::printf("\n%-28s mean return %9.1f  (episode %d, reported as PEARL does)\n",
+                  "few-shot last episode", s.final_return, n);
+      if (velocity) {
+        std::printf("  velocity error over the last episode %.3f m/s\n", s.final_velocity_error);
       }
     }
   } catch (const std::exception& e) {

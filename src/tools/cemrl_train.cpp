@@ -59,6 +59,10 @@ int main(int argc, char** argv) {
                   log.eval_switch.mean_return, log.eval_fixed.mean_return,
                   log.eval_switch.velocity_error, log.reconstruction.train_loss,
                   log.reconstruction.steps, log.sac.q1_loss, log.sac.alpha, duration(eta).c_str());
+      if (log.evaluated && config.train.context_mode == cemrl::ContextMode::Pearl) {
+        std::printf("  few-shot (PEARL protocol) last-episode return %.1f\n",
+                    log.eval_few_shot.final_return);
+      }
       std::fflush(stdout);
     });
     std::printf("done: %s/model.ckpt\n", out_dir.c_str());

@@ -14,6 +14,17 @@
 
 namespace cemrl {
 
+// Where the encoder's context comes from.
+//   Cemrl: the last T transitions of the running episode (zero-shot, cemrl.md sec. 1-5).
+//   Pearl: the PEARL baseline (paper sec. 2.3): a set of T transitions drawn from the
+//          same task's earlier/other episodes, one posterior per episode, few-shot
+//          evaluation. Needs K = 1, a stationary environment and no z ablation.
+enum class ContextMode { Cemrl, Pearl };
+
+std::string toString(ContextMode mode);
+// Throws std::invalid_argument naming the known modes.
+ContextMode contextModeFromString(const std::string& name);
+
 // The epoch loop (cemrl.md section 5).
 struct TrainLoopConfig {
   int epochs = 100;
@@ -25,6 +36,10 @@ struct TrainLoopConfig {
   int sac_batch_size = 256;
   int checkpoint_every = 1;     // epochs
   bool snapshot_buffer = true;  // write the replay buffer with each checkpoint (resume)
+  ContextMode context_mode = ContextMode::Cemrl;
+  // Pearl mode: collection episodes run in groups of this many on one training task, so
+  // that every task collected has other episodes to draw its context from.
+  int pearl_episodes_per_task = 2;
 };
 
 // Evaluation: deterministic policy, zero context at start, online z every tick.
@@ -36,6 +51,9 @@ struct EvalConfig {
   double tolerance = 0.3;       // m/s: "settled" after a change
   int settle_window = 5;        // ticks of moving average for the settled test
   int exclude_after_change = 40;  // ticks after a change left out of the tracking error
+  // Pearl mode: episodes per test task in the few-shot protocol; the last is reported.
+  // PEARL's cheetah-vel setting: 600 eval steps of 200-step paths = 3 trajectories.
+  int few_shot_episodes = 3;
 };
 
 struct CemrlConfig {

@@ -10,7 +10,9 @@
 #include "cemrl/model/cemrl_model.h"
 #include "cemrl/train/cemrl_config.h"
 #include "cemrl/train/evaluator.h"
+#include "cemrl/train/few_shot_evaluator.h"
 #include "cemrl/train/latent_ablation.h"
+#include "cemrl/train/pearl_context.h"
 #include "cemrl/train/reconstruction_trainer.h"
 #include "cemrl/train/relabeler.h"
 
@@ -24,6 +26,7 @@ struct EpochLog {
   double collect_return = 0.0;   // mean return of this epoch's collection episodes
   EvalStats eval_switch, eval_fixed;  // with and without task changes inside episodes
   bool evaluated = false;
+  FewShotStats eval_few_shot;  // pearl mode only
   ReconstructionStats reconstruction;
   SacLosses sac;
   double epoch_seconds = 0.0;
@@ -33,6 +36,13 @@ struct EpochLog {
 // online z, refit the normaliser, train encoder and decoder, relabel the buffer, SAC
 // updates, evaluate. Everything random derives from config.train.seed, so a run is a
 // function of its config (and, when resumed, of the checkpoint it resumed from).
+//
+// Pearl mode (train.context_mode: pearl) swaps in the PEARL baseline's context: each
+// collection episode runs on a training task the trainer picks (pearl_episodes_per_task
+// in a row) and remembers, acts on one z sampled from the posterior of a context drawn
+// from that task's earlier episodes (PEARL's posterior sampling; the prior when there
+// are none); the encoder trains and the buffer is relabelled on contexts from the
+// task's other episodes (PearlContext); evaluation adds the few-shot protocol.
 //
 // Output directory: checkpoint.ckpt (everything needed to resume), model.ckpt (weights
 // only, what the nodes and cemrl_eval load), buffer.snapshot (the replay buffer, when
@@ -54,7 +64,8 @@ class CemrlTrainer {
   // collect_return/collect_seconds describe the collection before it, for the log.
   EpochLog update(double collect_return = 0.0, double collect_seconds = 0.0);
   // A transition from outside (a live topic, a bag). `episode` must be unique across
-  // all sources; diverged transitions should not be added. Throws on bad sizes/values.
+  // all sources; diverged transitions should not be added. Throws on bad sizes/values,
+  // and std::logic_error in pearl mode (its context needs the task the trainer chose).
   void addTransition(uint64_t episode, int step, const Eigen::VectorXf& state,
                      const Eigen::VectorXf& action, float reward, const Eigen::VectorXf& next_state,
                      bool done, float task_param);
@@ -68,6 +79,8 @@ class CemrlTrainer {
 
  private:
   double collect(int episodes, int steps);
+  double collectPearl(int episodes, int steps);
+  bool pearl() const { return config_.train.context_mode == ContextMode::Pearl; }
   SacLosses trainSac(int steps);
   void appendCsv(const EpochLog& log);
 
@@ -83,6 +96,10 @@ class CemrlTrainer {
   LatentAblation ablation_;
   uint64_t episodes_collected_ = 0;
   double wall_offset_ = 0.0;  // wall time of the run before this process
+  // Pearl mode: the training task of every collected episode, and the buffer grouped
+  // by it (re-indexed before each use).
+  std::unordered_map<uint64_t, int> episode_task_;
+  PearlContext pearl_context_;
   SacBatch<float> batch_;
   std::vector<int> slots_;
 };

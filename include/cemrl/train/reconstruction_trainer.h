@@ -10,6 +10,7 @@
 #include "cemrl/model/elbo.h"
 #include "cemrl/model/gmm_encoder.h"
 #include "cemrl/nn/adam.h"
+#include "cemrl/train/pearl_context.h"
 
 namespace cemrl {
 
@@ -56,6 +57,10 @@ class ReconstructionTrainer {
     w_reward_ = w_reward;
   }
   static bool isValidationEpisode(uint64_t episode, double fraction);
+  // Pearl mode: contexts come from `context` (other episodes of the target's task, see
+  // PearlContext) instead of the target's last T transitions, and targets are drawn
+  // from its eligible slots. nullptr: the CEMRL windows. Borrowed; index it before train.
+  void setPearlContext(const PearlContext* context) { pearl_ = context; }
 
  private:
   ElboTerms batchLoss(const ReplayBuffer& buffer, const Normalizer& normalizer,
@@ -66,6 +71,7 @@ class ReconstructionTrainer {
                    std::vector<int>& slots) const;
 
   ReconstructionConfig config_;
+  const PearlContext* pearl_ = nullptr;
   GmmEncoder<float>& encoder_;
   Decoder<float>& decoder_;
   Elbo<float> elbo_;

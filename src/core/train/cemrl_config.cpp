@@ -43,6 +43,15 @@ void require(bool ok, const std::string& what) {
 
 }  // namespace
 
+std::string toString(ContextMode mode) { return mode == ContextMode::Pearl ? "pearl" : "cemrl"; }
+
+ContextMode contextModeFromString(const std::string& name) {
+  if (name == "cemrl") return ContextMode::Cemrl;
+  if (name == "pearl") return ContextMode::Pearl;
+  throw std::invalid_argument("config: train.context_mode '" + name +
+                              "' is not one of: cemrl, pearl");
+}
+
 CemrlConfig CemrlConfig::fromYaml(const YAML::Node& root) {
   CemrlConfig c;
   ConfigReader top(root, "root");
@@ -124,11 +133,15 @@ CemrlConfig CemrlConfig::fromYaml(const YAML::Node& root) {
   t.sac_batch_size = tr.get("sac_batch_size", t.sac_batch_size);
   t.checkpoint_every = tr.get("checkpoint_every", t.checkpoint_every);
   t.snapshot_buffer = tr.get("snapshot_buffer", t.snapshot_buffer);
+  t.context_mode = contextModeFromString(tr.get("context_mode", toString(t.context_mode)));
+  t.pearl_episodes_per_task = tr.get("pearl_episodes_per_task", t.pearl_episodes_per_task);
   tr.finish();
   require(t.epochs >= 0 && t.buffer_capacity >= 1 && t.buffer_capacity <= kMaxBufferCapacity &&
               t.collect_episodes >= 0 && t.collect_steps >= 0 && t.sac_steps >= 0 &&
               t.sac_batch_size >= 1 && t.sac_batch_size <= kMaxBatch && t.checkpoint_every >= 1,
           "train: counts must be >= 0 (buffer_capacity, sac_batch_size, checkpoint_every >= 1)");
+  require(t.pearl_episodes_per_task >= 1 && t.pearl_episodes_per_task <= kMaxContext,
+          "train.pearl_episodes_per_task must be in [1, " + std::to_string(kMaxContext) + "]");
   c.sac.seed = t.seed;
 
   ConfigReader ev(top.child("eval"), "eval");
@@ -140,12 +153,30 @@ CemrlConfig CemrlConfig::fromYaml(const YAML::Node& root) {
   e.tolerance = ev.get("tolerance", e.tolerance);
   e.settle_window = ev.get("settle_window", e.settle_window);
   e.exclude_after_change = ev.get("exclude_after_change", e.exclude_after_change);
+  e.few_shot_episodes = ev.get("few_shot_episodes", e.few_shot_episodes);
   ev.finish();
   require(e.episodes >= 0 && e.episode_length >= 0 && e.every >= 1 && e.tolerance > 0 &&
               e.settle_window >= 1 && e.exclude_after_change >= 0,
           "eval: episodes >= 0, every >= 1, tolerance > 0, settle_window >= 1");
+  require(e.few_shot_episodes >= 1 && e.few_shot_episodes <= kMaxContext,
+          "eval.few_shot_episodes must be in [1, " + std::to_string(kMaxContext) + "]");
   c.ablation = LatentAblationConfig::fromYaml(top.child("ablation"));
   top.finish();
+
+  if (t.context_mode == ContextMode::Pearl) {
+    // PEARL's posterior is a single Gaussian: with K > 1 the mixture's class fusion
+    // would be silently dropped.
+    require(c.encoder.num_classes == 1,
+            "train.context_mode pearl is the single-Gaussian baseline: it needs "
+            "encoder.num_classes 1, got " + std::to_string(c.encoder.num_classes));
+    // Its context is drawn from other episodes of the same task: only meaningful when
+    // the task stays fixed for the whole episode.
+    require(c.env.trigger.mode == TriggerMode::None,
+            "train.context_mode pearl needs a stationary environment (env.trigger.mode: "
+            "none): a context from other episodes says nothing about a task that changes");
+    require(!c.ablation.active(),
+            "train.context_mode pearl is not combined with z ablations");
+  }
 
   std::ostringstream text;
   text << root;

@@ -3,7 +3,9 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <cstring>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "cemrl/io/checkpoint.h"
@@ -18,6 +20,7 @@ constexpr const char* kCheckpoint = "checkpoint.ckpt";
 constexpr const char* kModel = "model.ckpt";
 constexpr const char* kBuffer = "buffer.snapshot";
 constexpr const char* kCsv = "progress.csv";
+constexpr const char* kEpisodeTasks = "trainer.episode_tasks";
 
 std::string rngState(const std::mt19937_64& rng) {
   std::ostringstream out;
@@ -50,6 +53,7 @@ CemrlTrainer::CemrlTrainer(const CemrlConfig& config, std::string out_dir)
                                            env_->actionDim(), config.encoder.latent_dim);
   reconstruction_ = std::make_unique<ReconstructionTrainer>(
       config.reconstruction, model_->encoder(), model_->decoder());
+  if (pearl()) reconstruction_->setPearlContext(&pearl_context_);
   batch_.resize(config.sac, config.train.sac_batch_size);
   fs::create_directories(out_dir_);
   // A run killed while saving leaves "<file>.tmp.<pid>" behind: clear those of dead
@@ -60,7 +64,52 @@ CemrlTrainer::CemrlTrainer(const CemrlConfig& config, std::string out_dir)
   std::ofstream(out_dir_ + "/config.yaml") << config.yaml << "\n";
 }
 
+double CemrlTrainer::collectPearl(int episodes, int steps) {
+  env_->setTaskSplit(TaskSplit::Train);
+  const int O = env_->observationDim(), D = config_.encoder.latent_dim;
+  const int T = config_.encoder.context_length;
+  Eigen::MatrixXf obs_z(O + D, 1), features(buffer_->featureDim(), T), mask(T, 1);
+  Eigen::VectorXf z(D);
+  Eigen::VectorXd action(env_->actionDim());
+  std::normal_distribution<float> normal(0.0f, 1.0f);
+  double total = 0;
+  for (int e = 0; e < episodes;) {
+    const Task task = env_->taskSet().draw(TaskSplit::Train, rng_);
+    if (task.index < 0) throw std::logic_error("pearl collection: a task without an index");
+    for (int r = 0; r < config_.train.pearl_episodes_per_task && e < episodes; ++r, ++e) {
+      const uint64_t episode = ++episodes_collected_;
+      const Transition* t = &env_->reset(config_.train.seed * 1000003ULL + episode, task);
+      episode_task_[episode] = task.index;
+      // One posterior per episode from the task's earlier episodes (this group's too).
+      pearl_context_.index(*buffer_, episode_task_);
+      pearl_context_.drawInto(*buffer_, task.index, episode, T, rng_, features, mask);
+      model_->normalizer().applyMasked(features, mask);
+      model_->encoder().forward(features, mask);
+      for (int d = 0; d < D; ++d) {
+        z[d] = model_->encoder().means()(d, 0) +
+               std::sqrt(model_->encoder().variances()(d, 0)) * normal(rng_);
+      }
+      double episode_return = 0;
+      for (int k = 0; k < steps && !env_->episodeOver(); ++k) {
+        obs_z.topRows(O) = t->next_state.cast<float>();
+        obs_z.bottomRows(D) = z;
+        action = model_->sac().act(obs_z, false, rng_).cast<double>();
+        t = &env_->step(action);
+        episode_return += t->reward;
+        if (t->diverged) break;  // its next_state is not a real successor: drop it
+        buffer_->add(episode, t->step, t->state.cast<float>(), t->action.cast<float>(),
+                     static_cast<float>(t->reward), t->next_state.cast<float>(), t->done,
+                     static_cast<float>(t->task.params[0]));
+        ++model_->env_steps;
+      }
+      total += episode_return;
+    }
+  }
+  return episodes ? total / episodes : 0.0;
+}
+
 double CemrlTrainer::collect(int episodes, int steps) {
+  if (pearl()) return collectPearl(episodes, steps);
   env_->setTaskSplit(TaskSplit::Train);
   TaskInference inference(model_->encoder(), model_->normalizer(), env_->observationDim(),
                           env_->actionDim());
@@ -130,6 +179,10 @@ EpochLog CemrlTrainer::runEpoch() {
 void CemrlTrainer::addTransition(uint64_t episode, int step, const Eigen::VectorXf& state,
                                  const Eigen::VectorXf& action, float reward,
                                  const Eigen::VectorXf& next_state, bool done, float task_param) {
+  if (pearl()) {
+    throw std::logic_error("train.context_mode pearl: transitions from outside carry no task "
+                           "the trainer chose; pearl mode trains from its own collection only");
+  }
   buffer_->add(episode, step, state, action, reward, next_state, done, task_param);
   ++model_->env_steps;
 }
@@ -143,10 +196,20 @@ EpochLog CemrlTrainer::update(double collect_return, double collect_seconds) {
   log.collect_return = collect_return;
   if (buffer_->size() > 0) {
     model_->normalizer().fit(*buffer_);
-    if (config_.reconstruction.max_steps > 0) {
-      log.reconstruction = reconstruction_->train(*buffer_, model_->normalizer(), rng_);
+    if (pearl()) {
+      // Index before the reconstruction: it draws its contexts from the index.
+      pearl_context_.index(*buffer_, episode_task_);
+      if (config_.reconstruction.max_steps > 0) {
+        log.reconstruction = reconstruction_->train(*buffer_, model_->normalizer(), rng_);
+      }
+      relabeler_.relabelByEpisode(*buffer_, model_->encoder(), model_->normalizer(),
+                                  pearl_context_, rng_);
+    } else {
+      if (config_.reconstruction.max_steps > 0) {
+        log.reconstruction = reconstruction_->train(*buffer_, model_->normalizer(), rng_);
+      }
+      relabeler_.relabel(*buffer_, model_->encoder(), model_->normalizer());
     }
-    relabeler_.relabel(*buffer_, model_->encoder(), model_->normalizer());
     log.sac = trainSac(config_.train.sac_steps);
   }
   if (config_.eval.episodes > 0 && log.epoch % config_.eval.every == 0) {
@@ -154,6 +217,11 @@ EpochLog CemrlTrainer::update(double collect_return, double collect_seconds) {
     // Evaluation seeds are fixed across epochs: learning curves compare like with like.
     log.eval_switch = evaluator.run(config_.eval.episodes, true, 1000000);
     log.eval_fixed = evaluator.run(config_.eval.episodes, false, 2000000);
+    if (pearl()) {
+      FewShotEvaluator few_shot(config_, *model_);
+      log.eval_few_shot = few_shot.run(config_.eval.episodes, config_.eval.few_shot_episodes,
+                                       3000000);
+    }
     log.evaluated = true;
   }
   log.epoch_seconds = collect_seconds + (now() - start);
@@ -181,7 +249,10 @@ void CemrlTrainer::appendCsv(const EpochLog& log) {
     out << "epoch,env_steps,wall_time_s,collect_return,eval_return_switch,eval_return_fixed,"
            "eval_velocity_error_switch,eval_settle_ticks_switch,eval_settled_fraction_switch,"
            "eval_velocity_error_fixed,elbo_loss,elbo_validation,state_loss,reward_loss,kl_z,"
-           "kl_y,recon_steps,q1_loss,q2_loss,policy_loss,alpha,log_pi\n";
+           "kl_y,recon_steps,q1_loss,q2_loss,policy_loss,alpha,log_pi";
+    // Pearl runs only: plain runs keep the columns they always had.
+    if (pearl()) out << ",eval_return_few_shot";
+    out << '\n';
   }
   const auto& r = log.reconstruction;
   const auto& s = log.sac;
@@ -193,7 +264,9 @@ void CemrlTrainer::appendCsv(const EpochLog& log) {
       << ev(log.eval_switch.settled_fraction) << ',' << ev(log.eval_fixed.velocity_error) << ','
       << r.train_loss << ',' << r.validation_loss << ',' << r.state_loss << ',' << r.reward_loss
       << ',' << r.kl_z << ',' << r.kl_y << ',' << r.steps << ',' << s.q1_loss << ',' << s.q2_loss
-      << ',' << s.policy_loss << ',' << s.alpha << ',' << s.log_pi_mean << '\n';
+      << ',' << s.policy_loss << ',' << s.alpha << ',' << s.log_pi_mean;
+  if (pearl()) out << ',' << ev(log.eval_few_shot.final_return);
+  out << '\n';
 }
 
 void CemrlTrainer::saveCheckpoint() {
@@ -219,6 +292,17 @@ void CemrlTrainer::saveCheckpoint() {
   if (ablation_.active()) full.putText("trainer.ablation_rng", ablation_.rngState());
   full.putInt("trainer.episodes_collected", static_cast<int64_t>(episodes_collected_));
   full.putInt("trainer.buffer_total", static_cast<int64_t>(buffer_->totalAdded()));
+  if (pearl()) {
+    // (episode id, task index) pairs: the task identity the pearl context is built on.
+    // In episode order, so that the same run writes the same bytes.
+    const std::map<uint64_t, int> ordered(episode_task_.begin(), episode_task_.end());
+    std::vector<int64_t> pairs;
+    for (const auto& [episode, task] : ordered) {
+      pairs.push_back(static_cast<int64_t>(episode));
+      pairs.push_back(task);
+    }
+    full.putBytes(kEpisodeTasks, pairs.data(), pairs.size() * sizeof(int64_t));
+  }
   full.save(out_dir_ + "/" + kCheckpoint);
 }
 
@@ -266,6 +350,23 @@ void CemrlTrainer::resume() {
     }
   }
 
+  std::unordered_map<uint64_t, int> episode_task;
+  if (pearl()) {
+    const std::vector<uint8_t>& bytes = full.bytes(kEpisodeTasks);
+    if (bytes.size() % (2 * sizeof(int64_t)) != 0) {
+      throw std::runtime_error("checkpoint '" + path + "': " + kEpisodeTasks + " is truncated");
+    }
+    std::vector<int64_t> pairs(bytes.size() / sizeof(int64_t));
+    if (!bytes.empty()) std::memcpy(pairs.data(), bytes.data(), bytes.size());
+    for (size_t i = 0; i < pairs.size(); i += 2) {
+      if (pairs[i] < 1 || pairs[i + 1] < 0) {
+        throw std::runtime_error("checkpoint '" + path + "': " + kEpisodeTasks + " is corrupted");
+      }
+      episode_task[static_cast<uint64_t>(pairs[i])] = static_cast<int>(pairs[i + 1]);
+    }
+    reconstruction->setPearlContext(&pearl_context_);
+  }
+
   // All read: commit.
   model_ = std::move(model);
   buffer_ = std::move(buffer);
@@ -273,6 +374,7 @@ void CemrlTrainer::resume() {
   rng_ = rng;
   ablation_ = ablation;
   episodes_collected_ = static_cast<uint64_t>(full.integer("trainer.episodes_collected"));
+  episode_task_ = std::move(episode_task);
 }
 
 }  // namespace cemrl

@@ -35,6 +35,14 @@ bool ReconstructionTrainer::isValidationEpisode(uint64_t episode, double fractio
 }
 
 bool ReconstructionTrainer::splitAvailable(const ReplayBuffer& buffer, bool validation) const {
+  if (pearl_) {
+    for (int s : pearl_->eligibleSlots()) {
+      if (isValidationEpisode(buffer.episode(s), config_.validation_fraction) == validation) {
+        return true;
+      }
+    }
+    return false;
+  }
   for (int i = 0; i < buffer.size(); ++i) {
     const int s = buffer.slot(i);
     if (buffer.contextLength(s, 1) >= 1 &&
@@ -52,7 +60,15 @@ void ReconstructionTrainer::sampleSplit(const ReplayBuffer& buffer, Split split,
   // Targets need at least one context transition: an empty window is the prior, with
   // nothing to learn from.
   while (static_cast<int>(slots.size()) < count) {
-    buffer.sample(count, rng, draw, 1);
+    if (pearl_) {
+      // Targets whose task has another episode: a context to learn from.
+      const std::vector<int>& eligible = pearl_->eligibleSlots();
+      std::uniform_int_distribution<size_t> pick(0, eligible.size() - 1);
+      draw.resize(count);
+      for (int& s : draw) s = eligible[pick(rng)];
+    } else {
+      buffer.sample(count, rng, draw, 1);
+    }
     for (int s : draw) {
       const bool held_out = isValidationEpisode(buffer.episode(s), config_.validation_fraction);
       const bool wanted = split == Split::All || (split == Split::Validation) == held_out;
@@ -66,7 +82,11 @@ ElboTerms ReconstructionTrainer::batchLoss(const ReplayBuffer& buffer, const Nor
                                            bool with_gradients) {
   const int T = encoder_.config().context_length;
   const int KD = encoder_.config().num_classes * encoder_.config().latent_dim;
-  buffer.gatherContexts(slots, T, contexts_, mask_);
+  if (pearl_) {
+    pearl_->gather(buffer, slots, T, rng, contexts_, mask_);
+  } else {
+    buffer.gatherContexts(slots, T, contexts_, mask_);
+  }
   normalizer.applyMasked(contexts_, mask_);
   buffer.gatherFeatures(slots, targets_);
   normalizer.apply(targets_);
@@ -80,6 +100,7 @@ ReconstructionStats ReconstructionTrainer::train(const ReplayBuffer& buffer,
                                                  const Normalizer& normalizer,
                                                  std::mt19937_64& rng) {
   ReconstructionStats stats;
+  if (pearl_ && pearl_->eligibleSlots().empty()) return stats;  // no task seen twice yet
   // One fixed validation batch per epoch: comparable losses across checks.
   // With few episodes one side of the split can be empty: then no early stopping, or
   // training on everything.
