@@ -136,8 +136,10 @@ int main(int argc, char** argv) {
       const int n = few_shot_episodes > 0 ? few_shot_episodes : config.eval.few_shot_episodes;
       cemrl::FewShotEvaluator few_shot(config, *model);
       const cemrl::FewShotStats s = few_shot.run(episodes, n, seed);
-      std::printf("few-shot (PEARL protocol, pearl mode): %d test tasks x %d episodes, "
-                  "posterior from the earlier episodes of the task\n", s.tasks, n);
+      std::printf(
+          "few-shot (PEARL protocol, pearl mode): %d test tasks x %d episodes, "
+          "posterior from the earlier episodes of the task\n",
+          s.tasks, n);
       std::printf("  mean return by episode:");
       for (double r : s.mean_return_by_episode) std::printf(" %9.1f", r);
       std::printf("\n%-28s mean return %9.1f  (episode %d, reported as PEARL does)\n",

@@ -50,7 +50,7 @@ class PearlContext {
 
  private:
   struct TaskSlots {
-    std::vector<int> slots;  // grouped by episode, episodes in id order
+    std::vector<int> slots;                          // grouped by episode, episodes in id order
     std::map<uint64_t, std::pair<int, int>> ranges;  // episode -> [begin, end) in slots
   };
   const TaskSlots* find(int task) const;

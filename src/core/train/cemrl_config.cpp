@@ -168,14 +168,14 @@ CemrlConfig CemrlConfig::fromYaml(const YAML::Node& root) {
     // would be silently dropped.
     require(c.encoder.num_classes == 1,
             "train.context_mode pearl is the single-Gaussian baseline: it needs "
-            "encoder.num_classes 1, got " + std::to_string(c.encoder.num_classes));
+            "encoder.num_classes 1, got " +
+                std::to_string(c.encoder.num_classes));
     // Its context is drawn from other episodes of the same task: only meaningful when
     // the task stays fixed for the whole episode.
     require(c.env.trigger.mode == TriggerMode::None,
             "train.context_mode pearl needs a stationary environment (env.trigger.mode: "
             "none): a context from other episodes says nothing about a task that changes");
-    require(!c.ablation.active(),
-            "train.context_mode pearl is not combined with z ablations");
+    require(!c.ablation.active(), "train.context_mode pearl is not combined with z ablations");
   }
 
   std::ostringstream text;

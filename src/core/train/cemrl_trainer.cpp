@@ -180,8 +180,9 @@ void CemrlTrainer::addTransition(uint64_t episode, int step, const Eigen::Vector
                                  const Eigen::VectorXf& action, float reward,
                                  const Eigen::VectorXf& next_state, bool done, float task_param) {
   if (pearl()) {
-    throw std::logic_error("train.context_mode pearl: transitions from outside carry no task "
-                           "the trainer chose; pearl mode trains from its own collection only");
+    throw std::logic_error(
+        "train.context_mode pearl: transitions from outside carry no task "
+        "the trainer chose; pearl mode trains from its own collection only");
   }
   buffer_->add(episode, step, state, action, reward, next_state, done, task_param);
   ++model_->env_steps;
@@ -202,8 +203,8 @@ EpochLog CemrlTrainer::update(double collect_return, double collect_seconds) {
       if (config_.reconstruction.max_steps > 0) {
         log.reconstruction = reconstruction_->train(*buffer_, model_->normalizer(), rng_);
       }
-      relabeler_.relabelByEpisode(*buffer_, model_->encoder(), model_->normalizer(),
-                                  pearl_context_, rng_);
+      relabeler_.relabelByEpisode(*buffer_, model_->encoder(), model_->normalizer(), pearl_context_,
+                                  rng_);
     } else {
       if (config_.reconstruction.max_steps > 0) {
         log.reconstruction = reconstruction_->train(*buffer_, model_->normalizer(), rng_);
@@ -219,8 +220,8 @@ EpochLog CemrlTrainer::update(double collect_return, double collect_seconds) {
     log.eval_fixed = evaluator.run(config_.eval.episodes, false, 2000000);
     if (pearl()) {
       FewShotEvaluator few_shot(config_, *model_);
-      log.eval_few_shot = few_shot.run(config_.eval.episodes, config_.eval.few_shot_episodes,
-                                       3000000);
+      log.eval_few_shot =
+          few_shot.run(config_.eval.episodes, config_.eval.few_shot_episodes, 3000000);
     }
     log.evaluated = true;
   }

@@ -11,9 +11,10 @@ namespace cemrl {
 FewShotEvaluator::FewShotEvaluator(const CemrlConfig& config, CemrlModel& model)
     : config_(config), model_(model) {
   if (config.encoder.num_classes != 1) {
-    throw std::invalid_argument("FewShotEvaluator: the few-shot protocol is for the "
-                                "single-Gaussian (K = 1) PEARL mode, got K = " +
-                                std::to_string(config.encoder.num_classes));
+    throw std::invalid_argument(
+        "FewShotEvaluator: the few-shot protocol is for the "
+        "single-Gaussian (K = 1) PEARL mode, got K = " +
+        std::to_string(config.encoder.num_classes));
   }
 }
 

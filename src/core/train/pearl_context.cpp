@@ -61,10 +61,10 @@ int PearlContext::available(int task, uint64_t exclude_episode) const {
 }
 
 void PearlContext::drawInto(const ReplayBuffer& buffer, int task, uint64_t exclude_episode, int T,
-                            std::mt19937_64& rng, Eigen::MatrixXf& features,
-                            Eigen::MatrixXf& mask, Eigen::Index b) const {
-  if (features.rows() != buffer.featureDim() || features.cols() < (b + 1) * T ||
-      mask.rows() != T || mask.cols() <= b) {
+                            std::mt19937_64& rng, Eigen::MatrixXf& features, Eigen::MatrixXf& mask,
+                            Eigen::Index b) const {
+  if (features.rows() != buffer.featureDim() || features.cols() < (b + 1) * T || mask.rows() != T ||
+      mask.cols() <= b) {
     throw std::invalid_argument("PearlContext::drawInto: matrices do not fit T " +
                                 std::to_string(T) + " and block " + std::to_string(b));
   }

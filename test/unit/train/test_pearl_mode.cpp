@@ -65,7 +65,8 @@ std::string expectInvalid(const std::string& yaml) {
 
 TEST(PearlConfig, DefaultIsCemrlAndShippedConfigSelectsPearl) {
   EXPECT_EQ(CemrlConfig::fromText("{}").train.context_mode, ContextMode::Cemrl);
-  const CemrlConfig plain = CemrlConfig::fromFile(packageDir() + "/config/cheetah_stationary_vel.yaml");
+  const CemrlConfig plain =
+      CemrlConfig::fromFile(packageDir() + "/config/cheetah_stationary_vel.yaml");
   EXPECT_EQ(plain.train.context_mode, ContextMode::Cemrl);
   const CemrlConfig c =
       CemrlConfig::fromFile(packageDir() + "/config/cheetah_stationary_vel_pearl.yaml");
@@ -83,7 +84,8 @@ TEST(PearlConfig, RefusesMixturesNonStationaryAndUnknownModes) {
   EXPECT_NE(k2.find("num_classes 1"), std::string::npos) << k2;
   // The same K = 2 is fine for CEMRL.
   EXPECT_NO_THROW(CemrlConfig::fromText("encoder: {num_classes: 2}\n"));
-  const std::string ns = expectInvalid("env: {trigger: {mode: time}}\ntrain: {context_mode: pearl}\n");
+  const std::string ns =
+      expectInvalid("env: {trigger: {mode: time}}\ntrain: {context_mode: pearl}\n");
   EXPECT_NE(ns.find("stationary"), std::string::npos) << ns;
   const std::string bad = expectInvalid("train: {context_mode: perl}\n");
   EXPECT_NE(bad.find("cemrl, pearl"), std::string::npos) << bad;
@@ -342,7 +344,8 @@ TEST(PearlTrainer, ShippedConfigTrainsOneEpochAndCemrlEvalReadsIt) {
   // cemrl_eval is built next to this test (CMakeLists makes it a dependency).
   std::array<char, 4096> self{};
   ASSERT_GT(readlink("/proc/self/exe", self.data(), self.size() - 1), 0);
-  const std::string eval = std::filesystem::path(self.data()).parent_path().string() + "/cemrl_eval";
+  const std::string eval =
+      std::filesystem::path(self.data()).parent_path().string() + "/cemrl_eval";
   ASSERT_TRUE(std::filesystem::exists(eval)) << eval;
   int status = 0;
   const std::string out =
