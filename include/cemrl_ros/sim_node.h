@@ -25,7 +25,7 @@ namespace cemrl_ros {
 // latest valid action).
 class SimNode {
  public:
-  SimNode(ros::NodeHandle nh, ros::NodeHandle pnh);
+  SimNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh);
   // Steps until ROS shuts down.
   void run();
 

@@ -12,7 +12,7 @@
 
 namespace cemrl_ros {
 
-SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
+SimNode::SimNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh) : nh_(nh), pnh_(pnh) {
   env_ = std::make_unique<cemrl::Environment>(
       cemrl::EnvConfig::fromYaml(configSection(pnh_, "env")));
 
@@ -49,7 +49,9 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
   ros::NodeHandle qnh(nh_), qpnh(pnh_);
   qnh.setCallbackQueue(&queue_);
   qpnh.setCallbackQueue(&queue_);
-  transition_pub_ = nh_.advertise<Transition>("transition", 100);
+  // Deep enough that a listener stalled for a moment (a trainer, rosbag) loses nothing:
+  // the loop does not wait for it.
+  transition_pub_ = nh_.advertise<Transition>("transition", 2000);
   joint_state_pub_ = nh_.advertise<sensor_msgs::JointState>("joint_states", 10);
   if (publish_clock_) clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
   action_sub_ = qnh.subscribe("action", 10, &SimNode::onAction, this,

@@ -11,6 +11,13 @@
 
 namespace cemrl_ros {
 
+namespace {
+// Transitions the trainer may fall behind by, per topic, before ROS drops any: about 5 s
+// of two robots in lockstep, so that a stalled moment (a checkpoint write, a busy CPU)
+// costs no data.
+constexpr uint32_t kLiveQueue = 10000;
+}  // namespace
+
 TrainerNode::TrainerNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh) : nh_(nh), pnh_(pnh) {
   std::string config_file;
   if (!pnh_.getParam("config_file", config_file) || config_file.empty()) {
@@ -45,7 +52,7 @@ TrainerNode::TrainerNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh) 
   for (size_t i = 0; i < topics.size(); ++i) {
     const uint32_t source = static_cast<uint32_t>(i + 1);
     subs_.push_back(nh_.subscribe<Transition>(
-        topics[i], 1000, [this, source](const Transition::ConstPtr& m) { onTransition(m, source); },
+        topics[i], kLiveQueue, [this, source](const Transition::ConstPtr& m) { onTransition(m, source); },
         ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay()));
   }
   diagnostics_.setHardwareID("cemrl_trainer");

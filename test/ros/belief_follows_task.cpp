@@ -27,7 +27,7 @@ using cemrl_ros::Transition;
 
 constexpr double kSlow = 0.5;  // m/s, the ends of the training range
 constexpr double kFast = 3.0;
-constexpr int kSegment = 150;  // ticks per goal (7.5 s of sim time)
+constexpr int kSegment = 250;  // ticks per goal (12.5 s of sim time): slowing down takes a while
 constexpr int kPlateau = 50;   // last ticks of a segment that define its level
 // The context holds T = 10 transitions. Slow -> fast is crossed at once (the reward
 // drops). Fast -> slow is slow with the shipped model: a robot still running fast with a
