@@ -71,15 +71,23 @@ def main():
     ax.set_title(f"{steps[-1]:.3f} M steps in {hours[-1]:.2f} h of wall time", fontsize=9)
 
     ax = axes[0][1]
-    ax.plot(steps, column(rows, "eval_velocity_error_switch"), "o-", ms=3, label="|v - v_goal|, switches")
-    ax.plot(steps, column(rows, "eval_velocity_error_fixed"), "s-", ms=3, label="|v - v_goal|, fixed")
-    ax.set_ylabel("m/s after settling")
-    ax2 = ax.twinx()
-    ax2.plot(steps, column(rows, "eval_settle_ticks_switch"), "r--", label="ticks to 0.3 m/s")
-    ax2.set_ylabel("ticks", color="r")
-    ax.set_xlabel("environment steps (M)")
-    ax.legend(fontsize=8, loc="upper right")
-    ax.grid(alpha=0.3)
+    vel_switch = column(rows, "eval_velocity_error_switch")
+    if all(math.isnan(v) for v in vel_switch):
+        # Direction and other non-velocity tasks: there is no goal velocity to track.
+        ax.text(0.5, 0.5, "no goal-velocity tasks:\nno velocity error", ha="center",
+                va="center", transform=ax.transAxes)
+        ax.set_axis_off()
+    else:
+        ax.plot(steps, vel_switch, "o-", ms=3, label="|v - v_goal|, switches")
+        ax.plot(steps, column(rows, "eval_velocity_error_fixed"), "s-", ms=3,
+                label="|v - v_goal|, fixed")
+        ax.set_ylabel("m/s after settling")
+        ax2 = ax.twinx()
+        ax2.plot(steps, column(rows, "eval_settle_ticks_switch"), "r--", label="ticks to 0.3 m/s")
+        ax2.set_ylabel("ticks", color="r")
+        ax.set_xlabel("environment steps (M)")
+        ax.legend(fontsize=8, loc="upper right")
+        ax.grid(alpha=0.3)
 
     ax = axes[1][0]
     for name in ("elbo_validation", "state_loss", "reward_loss"):

@@ -35,6 +35,7 @@ for kind in switch fixed; do
 done
 if [ -f "$run/progress.csv" ]; then
   python3 "$repo/scripts/plot_training.py" "$run/progress.csv" --out "$out/learning_curve.png" \
+    --title "$(basename "$run")/progress.csv" \
     ${reference:+--reference "$reference"}
 fi
 
