@@ -80,6 +80,14 @@ class Loop {
     }
     return false;
   }
+  // Step `step` of episode e and its belief are both here (beliefs come on their own
+  // connection, so a transition can arrive before the belief of an earlier step).
+  bool hasTick(uint32_t e, uint32_t step) const {
+    for (const auto& [stamp, t] : transitions_) {
+      if (t->episode == e && t->step == step) return beliefs_.count(stamp) > 0;
+    }
+    return false;
+  }
   uint32_t lastStep(uint32_t e) const {
     uint32_t last = 0;
     for (const auto& [stamp, t] : transitions_) {
@@ -177,7 +185,11 @@ TEST(BeliefFollowsTask, ZSettlesPerGoalAndFollowsEachChange) {
         << "goal " << goals[i] << " never reached the ground truth";
     if (i == 0) start = 1;
     starts.push_back(start);
-    ASSERT_TRUE(loop.waitUntil([&] { return loop.lastStep(e) >= start + kSegment; }, kPatience))
+    ASSERT_TRUE(loop.waitUntil(
+        [&] {
+          return loop.lastStep(e) >= start + kSegment && loop.hasTick(e, start + kSegment - 1);
+        },
+        kPatience))
         << "the loop stopped in segment " << i;
   }
 
