@@ -1,7 +1,7 @@
 #pragma once
 
 // Checkpoints for the graph rostests (graph_lockstep, graph_hz), made by the real
-// trainer: `rosrun cemrl_ros cemrl_train` on test/ros/graph_tiny.yaml (tiny networks,
+// trainer: cemrl_train on test/ros/graph_tiny.yaml (tiny networks,
 // about a second per epoch), so that the nodes are tested on what the trainer writes.
 // Plus damaged copies for the refusal tests.
 
@@ -48,7 +48,11 @@ inline void writeFile(const std::string& path, const std::vector<char>& bytes) {
 // Throws with the trainer's output on failure.
 inline std::string train(const std::string& config, const std::string& out_dir, int epochs) {
   const std::string log = out_dir + ".log";
-  const std::string command = "rosrun cemrl_ros cemrl_train --config '" + config + "' --out '" +
+  // The cemrl_train built beside this test binary, not `rosrun`: with a second
+  // workspace inside the package (the sanitizer build) rosrun finds two and asks which.
+  const std::string tool =
+      (std::filesystem::read_symlink("/proc/self/exe").parent_path() / "cemrl_train").string();
+  const std::string command = "'" + tool + "' --config '" + config + "' --out '" +
                               out_dir + "' --epochs " + std::to_string(epochs) + " > '" + log +
                               "' 2>&1";
   const int rc = std::system(command.c_str());
