@@ -10,6 +10,7 @@
 #include <vector>
 
 #include <ros/ros.h>
+#include <std_srvs/SetBool.h>
 
 #include "cemrl/env/environment.h"
 #include "cemrl/model/cemrl_model.h"
@@ -107,6 +108,12 @@ int main(int argc, char** argv) {
   }
   const double rate = (received() - first) / std::chrono::duration<double>(Clock::now() - start).count();
   spinner.stop();
+  // The baseline gets the CPU to itself: with the graph still stepping beside it, it
+  // measured half its speed.
+  std_srvs::SetBool pause;
+  pause.request.data = true;
+  if (!ros::service::call("sim/pause", pause)) ROS_WARN("could not pause sim: the in-process rate shares the CPU");
+  ros::WallDuration(0.2).sleep();
   std::vector<double> latency;
   {
     std::lock_guard<std::mutex> lock(observer.mutex);

@@ -20,6 +20,7 @@
   <arg name="trigger" default="" doc="sim: override the config's trigger mode: none, time, location, command (empty: keep)"/>
   <arg name="episode_length" default="" doc="sim: override the config's episode length in steps (empty: keep)"/>
   <arg name="use_sim_time" default="false" doc="publish /clock and stamp with simulated time"/>
+  <arg name="state_decimation" default="1" doc="sim: publish joint_states and tf every N-th step (1: every step)"/>
   <arg name="status_period" default="1.0" doc="sim: seconds between status lines in the log (0: none)"/>
   <arg name="respawn" default="false" doc="restart inference and policy when they die (the sim waits for them in lockstep)"/>
   <arg name="output" default="screen" doc="where the nodes log: screen or log"/>
@@ -36,6 +37,7 @@
     <arg name="trigger" value="$(arg trigger)"/>
     <arg name="episode_length" value="$(arg episode_length)"/>
     <arg name="status_period" value="$(arg status_period)"/>
+    <arg name="state_decimation" value="$(arg state_decimation)"/>
     <arg name="output" value="$(arg output)"/>
   </include>
   <group ns="$(arg ns)">

@@ -12,6 +12,7 @@
   <arg name="task_split" default="test" doc="draw tasks from the train or test task set"/>
   <arg name="trigger" default="" doc="override the config's trigger mode: none, time, location, command (empty: keep)"/>
   <arg name="episode_length" default="" doc="override the config's episode length in steps of 0.05 s (empty: keep)"/>
+  <arg name="state_decimation" default="1" doc="publish joint_states and tf every N-th step (1: every step; lockstep training at thousands of steps/s rarely needs them all)"/>
   <arg name="status_period" default="1.0" doc="seconds between status lines in the log (0: none)"/>
   <arg name="output" default="screen" doc="where the nodes log: screen or log"/>
 
@@ -29,6 +30,7 @@
       <param name="seed" value="$(arg seed)"/>
       <param name="task_split" value="$(arg task_split)"/>
       <param name="status_period" value="$(arg status_period)"/>
+      <param name="state_decimation" value="$(arg state_decimation)"/>
     </node>
     <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"/>
   </group>

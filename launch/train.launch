@@ -21,6 +21,7 @@
   <arg name="transitions_per_update" default="4000" doc="trainer: new transitions between two updates"/>
   <arg name="min_transitions" default="1000" doc="trainer: transitions in the buffer before the first update"/>
   <arg name="max_updates" default="0" doc="trainer: stop updating after this many (0: no limit)"/>
+  <arg name="state_decimation" default="20" doc="sim: joint_states and tf every N-th step (lockstep runs thousands of steps/s; robot_state_publisher asks the master for tf_prefix on every joint state)"/>
   <arg name="status_period" default="1.0" doc="sim: seconds between status lines in the log (0: none)"/>
   <arg name="output" default="screen" doc="where the nodes log: screen or log"/>
 
@@ -37,6 +38,7 @@
     <arg name="task_split" value="$(arg task_split)"/>
     <arg name="trigger" value="$(arg trigger)"/>
     <arg name="status_period" value="$(arg status_period)"/>
+    <arg name="state_decimation" value="$(arg state_decimation)"/>
     <arg name="output" value="$(arg output)"/>
   </include>
 

@@ -61,6 +61,7 @@ class SimNode {
   uint64_t seed_ = 0;
   bool publish_clock_ = false;
   double status_period_ = 1.0;
+  int state_decimation_ = 1;  // joint_states and tf every N-th step
   std::string world_frame_, base_frame_;
   ros::Time time_origin_;
 

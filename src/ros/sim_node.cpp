@@ -36,6 +36,10 @@ SimNode::SimNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh) : nh_(nh
   env_->setTaskSplit(split == "test" ? cemrl::TaskSplit::Test : cemrl::TaskSplit::Train);
   publish_clock_ = pnh_.param("publish_clock", nh_.param("/use_sim_time", false));
   status_period_ = pnh_.param("status_period", 1.0);
+  state_decimation_ = pnh_.param("state_decimation", 1);
+  if (state_decimation_ < 1) {
+    throw std::invalid_argument("~state_decimation must be >= 1 (1: joint_states and tf every step)");
+  }
   world_frame_ = pnh_.param<std::string>("world_frame", "world");
   base_frame_ = pnh_.param<std::string>("base_frame", "base_link");
   if (!(rate_ > 0) || !(action_timeout_ > 0) || !(action_hold_ > 0)) {
@@ -146,6 +150,10 @@ void SimNode::publish(const cemrl::Transition& t) {
   awaited_stamp_ = stamp;
   awaited_answered_ = false;
 
+  // joint_states and tf are for viewers and effort interfaces, not for learning: in
+  // lockstep at thousands of steps/s every one of them wakes robot_state_publisher, so
+  // they can be thinned (the first step of an episode is always published).
+  if (t.step % state_decimation_ != 0) return;
   const mjModel* m = env_->sim().model();
   const mjData* d = env_->sim().data();
   sensor_msgs::JointState js;
