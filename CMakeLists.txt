@@ -17,7 +17,7 @@ add_compile_options(-Wall -Wextra)
 
 set(CEMRL_CATKIN_COMPONENTS
   roscpp message_generation std_msgs sensor_msgs geometry_msgs std_srvs rosgraph_msgs
-  diagnostic_msgs diagnostic_updater tf2 tf2_ros urdf rosbag)
+  diagnostic_msgs diagnostic_updater tf2 tf2_ros urdf rosbag nodelet)
 find_package(catkin REQUIRED COMPONENTS ${CEMRL_CATKIN_COMPONENTS})
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 # MuJoCo's CMake config needs libqhull-dev and libgl-dev (scripts/debian_packages.txt).
@@ -37,6 +37,7 @@ catkin_package(
   LIBRARIES cemrl_core cemrl_ros
   CATKIN_DEPENDS roscpp message_runtime std_msgs sensor_msgs geometry_msgs std_srvs
                  rosgraph_msgs diagnostic_msgs diagnostic_updater tf2 tf2_ros urdf rosbag
+                 nodelet
   DEPENDS EIGEN3)
 
 # ---------------------------------------------------------------- core (no ROS)
@@ -50,8 +51,11 @@ target_compile_definitions(cemrl_core PUBLIC
 
 # ---------------------------------------------------------------- ROS glue
 file(GLOB_RECURSE CEMRL_ROS_SOURCES CONFIGURE_DEPENDS src/ros/*.cpp)
+# A directory-wide include path (catkin_lint: a target must not export an external one),
+# set after cemrl_core so that the core still cannot see ROS headers.
+include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
 add_library(cemrl_ros ${CEMRL_ROS_SOURCES})
-target_include_directories(cemrl_ros PUBLIC include ${catkin_INCLUDE_DIRS})
+target_include_directories(cemrl_ros PUBLIC include)
 target_link_libraries(cemrl_ros PUBLIC cemrl_core ${catkin_LIBRARIES})
 add_dependencies(cemrl_ros ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
 
@@ -63,6 +67,10 @@ foreach(src ${CEMRL_NODE_SOURCES})
   target_link_libraries(${name} cemrl_ros)
   install(TARGETS ${name} RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 endforeach()
+
+# The same node classes as nodelets (nodelet_plugins.xml), for graph.launch nodelets:=true.
+add_library(cemrl_nodelets src/nodelets/graph_nodelets.cpp)
+target_link_libraries(cemrl_nodelets cemrl_ros)
 
 file(GLOB CEMRL_TOOL_SOURCES CONFIGURE_DEPENDS src/tools/*.cpp)
 foreach(src ${CEMRL_TOOL_SOURCES})
@@ -84,10 +92,11 @@ foreach(src ${CEMRL_BENCH_SOURCES})
   endif()
 endforeach()
 
-install(TARGETS cemrl_core cemrl_ros
+install(TARGETS cemrl_core cemrl_ros cemrl_nodelets
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
+install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(DIRECTORY launch config models weights DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 # ---------------------------------------------------------------- tests

@@ -27,6 +27,7 @@
   <depend>tf2_ros</depend>
   <depend>urdf</depend>
   <depend>rosbag</depend>
+  <depend>nodelet</depend>
   <depend>eigen</depend>
   <depend>yaml-cpp</depend>
   <!-- find_package(urdfdom) in CMakeLists.txt: the unit tests parse the URDF twins. -->
@@ -38,4 +39,8 @@
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>gtest</test_depend>
+
+  <export>
+    <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
+  </export>
 </package>

@@ -23,6 +23,7 @@
   <arg name="state_decimation" default="1" doc="sim: publish joint_states and tf every N-th step (1: every step)"/>
   <arg name="status_period" default="1.0" doc="sim: seconds between status lines in the log (0: none)"/>
   <arg name="respawn" default="false" doc="restart inference and policy when they die (the sim waits for them in lockstep)"/>
+  <arg name="nodelets" default="false" doc="true: sim, inference and policy as nodelets in one manager (messages in memory, no TCP between them; respawn does not apply)"/>
   <arg name="output" default="screen" doc="where the nodes log: screen or log"/>
 
   <include file="$(find cemrl_ros)/launch/sim.launch" ns="$(arg ns)">
@@ -38,21 +39,34 @@
     <arg name="episode_length" value="$(arg episode_length)"/>
     <arg name="status_period" value="$(arg status_period)"/>
     <arg name="state_decimation" value="$(arg state_decimation)"/>
+    <arg name="manager" value="$(eval 'manager' if nodelets else '')"/>
     <arg name="output" value="$(arg output)"/>
   </include>
   <group ns="$(arg ns)">
     <!-- Not required: without beliefs the policy still acts (on the last belief or the
          prior) and says so in its diagnostics. -->
-    <node pkg="cemrl_ros" type="inference_node" name="inference" output="$(arg output)"
-          respawn="$(arg respawn)">
+    <group ns="inference">
       <param name="checkpoint" value="$(arg checkpoint)"/>
-    </node>
-    <node pkg="cemrl_ros" type="policy_node" name="policy" output="$(arg output)"
-          respawn="$(arg respawn)">
+    </group>
+    <group ns="policy">
       <param name="checkpoint" value="$(arg checkpoint)"/>
       <param name="deterministic" value="$(arg deterministic)"/>
       <param name="seed" value="$(arg policy_seed)"/>
       <param name="belief_timeout" value="$(arg belief_timeout)"/>
-    </node>
+    </group>
+    <group unless="$(arg nodelets)">
+      <node pkg="cemrl_ros" type="inference_node" name="inference" output="$(arg output)"
+            respawn="$(arg respawn)"/>
+      <node pkg="cemrl_ros" type="policy_node" name="policy" output="$(arg output)"
+            respawn="$(arg respawn)"/>
+    </group>
+    <group if="$(arg nodelets)">
+      <node pkg="nodelet" type="nodelet" name="manager" args="manager" output="$(arg output)"
+            required="true"/>
+      <node pkg="nodelet" type="nodelet" name="inference" output="$(arg output)"
+            args="load cemrl_ros/InferenceNodelet manager"/>
+      <node pkg="nodelet" type="nodelet" name="policy" output="$(arg output)"
+            args="load cemrl_ros/PolicyNodelet manager"/>
+    </group>
   </group>
 </launch>

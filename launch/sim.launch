@@ -14,12 +14,14 @@
   <arg name="episode_length" default="" doc="override the config's episode length in steps of 0.05 s (empty: keep)"/>
   <arg name="state_decimation" default="1" doc="publish joint_states and tf every N-th step (1: every step; lockstep training at thousands of steps/s rarely needs them all)"/>
   <arg name="status_period" default="1.0" doc="seconds between status lines in the log (0: none)"/>
+  <arg name="manager" default="" doc="nodelet manager to load the sim into (cemrl_ros/SimNodelet); empty: its own process, sim_node"/>
   <arg name="output" default="screen" doc="where the nodes log: screen or log"/>
 
   <param name="/use_sim_time" value="$(arg use_sim_time)"/>
   <group>
     <param name="robot_description" textfile="$(find cemrl_ros)/models/$(arg robot).urdf"/>
-    <node pkg="cemrl_ros" type="sim_node" name="sim" output="$(arg output)" required="true">
+    <!-- The sim's private parameters, set here once for either way of running it. -->
+    <group ns="sim">
       <rosparam command="load" file="$(arg config)"/>
       <param name="env/robot" value="$(arg robot)"/>
       <param if="$(eval trigger != '')" name="env/trigger/mode" value="$(arg trigger)"/>
@@ -31,7 +33,11 @@
       <param name="task_split" value="$(arg task_split)"/>
       <param name="status_period" value="$(arg status_period)"/>
       <param name="state_decimation" value="$(arg state_decimation)"/>
-    </node>
+    </group>
+    <node unless="$(eval manager != '')" pkg="cemrl_ros" type="sim_node" name="sim"
+          output="$(arg output)" required="true"/>
+    <node if="$(eval manager != '')" pkg="nodelet" type="nodelet" name="sim"
+          args="load cemrl_ros/SimNodelet $(arg manager)" output="$(arg output)" required="true"/>
     <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"/>
   </group>
 </launch>

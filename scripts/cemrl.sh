@@ -119,8 +119,10 @@ case "$cmd" in
     install_packages; build; ros_env
     "$ws/devel/lib/cemrl_ros/env_step_bench"
     roslaunch "$repo/bench/lockstep_bench.launch"
-    # The full graph on the shipped weights, or on another model.ckpt given here.
-    roslaunch "$repo/bench/graph_bench.launch" \
-      checkpoint:="$(realpath "${2:-$repo/weights/cheetah_non_stationary_vel/model.ckpt}")" ;;
+    # The full graph on the shipped weights, or on another model.ckpt given here: as
+    # separate processes, then as nodelets in one manager.
+    ckpt=$(realpath "${2:-$repo/weights/cheetah_non_stationary_vel/model.ckpt}")
+    roslaunch "$repo/bench/graph_bench.launch" checkpoint:="$ckpt" count:=20000
+    roslaunch "$repo/bench/graph_bench.launch" checkpoint:="$ckpt" count:=20000 nodelets:=true ;;
   *) sed -n '2,10p' "$0"; [ "$cmd" = help ] || exit 2 ;;
 esac

@@ -50,13 +50,15 @@
 #include "cemrl_ros/belief_conversions.h"
 #include "cemrl_ros/model_reloader.h"
 
+#include "cemrl_ros/node_loop.h"
+
 namespace cemrl_ros {
 
 class InferenceNode {
  public:
   InferenceNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh);
-  // Serves transitions until ROS shuts down.
-  void run();
+  // Serves transitions until ROS shuts down or loop.stop is set.
+  void run(const NodeLoop& loop = NodeLoop());
 
  private:
   void onTransition(const Transition::ConstPtr& msg);
@@ -69,6 +71,7 @@ class InferenceNode {
   ros::Subscriber transition_sub_;
   ros::Publisher belief_pub_, info_pub_;
   diagnostic_updater::Updater diagnostics_;
+  NodeLoop loop_;  // as given to run()
 
   // The model and everything that borrows from it; swapped by install().
   std::mutex model_mutex_;

@@ -60,13 +60,15 @@
 #include "cemrl_ros/belief_conversions.h"
 #include "cemrl_ros/model_reloader.h"
 
+#include "cemrl_ros/node_loop.h"
+
 namespace cemrl_ros {
 
 class PolicyNode {
  public:
   PolicyNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh);
-  // Serves transitions and beliefs until ROS shuts down.
-  void run();
+  // Serves transitions and beliefs until ROS shuts down or loop.stop is set.
+  void run(const NodeLoop& loop = NodeLoop());
 
  private:
   struct Pending {
@@ -93,6 +95,7 @@ class PolicyNode {
   ros::Subscriber transition_sub_, belief_sub_;
   ros::Publisher action_pub_, effort_pub_;
   diagnostic_updater::Updater diagnostics_;
+  NodeLoop loop_;  // as given to run()
 
   bool deterministic_ = true;
   double belief_timeout_ = 0.1;

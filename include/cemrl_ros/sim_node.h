@@ -17,6 +17,8 @@
 #include "cemrl_ros/SetTask.h"
 #include "cemrl_ros/Transition.h"
 
+#include "cemrl_ros/node_loop.h"
+
 namespace cemrl_ros {
 
 // Runs one cemrl::Environment under ROS: publishes a Transition per control step plus
@@ -26,8 +28,8 @@ namespace cemrl_ros {
 class SimNode {
  public:
   SimNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh);
-  // Steps until ROS shuts down.
-  void run();
+  // Steps until ROS shuts down or loop.stop is set.
+  void run(const NodeLoop& loop = NodeLoop());
 
  private:
   enum class Mode { Lockstep, RealTime };
@@ -70,6 +72,7 @@ class SimNode {
   ros::ServiceServer reset_srv_, set_task_srv_, pause_srv_, inject_srv_;
   tf2_ros::TransformBroadcaster tf_broadcaster_;
   diagnostic_updater::Updater diagnostics_;
+  NodeLoop loop_;  // as given to run()
 
   // The last published transition, which the next action must answer.
   ros::Time awaited_stamp_;

@@ -5,7 +5,10 @@
 
 namespace cemrl_ros {
 
-InferenceNode::InferenceNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh) : nh_(nh), pnh_(pnh) {
+// diagnostics_ is named after the private namespace: inside a nodelet manager
+// ros::this_node would name the manager.
+InferenceNode::InferenceNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh)
+    : nh_(nh), pnh_(pnh), diagnostics_(nh_, pnh_, pnh_.getNamespace()) {
   ros::NodeHandle qnh(nh_);
   qnh.setCallbackQueue(&queue_);
   belief_pub_ = nh_.advertise<TaskBelief>("belief", 100);
@@ -25,11 +28,12 @@ InferenceNode::InferenceNode(const ros::NodeHandle& nh, const ros::NodeHandle& p
                                   ros::TransportHints().tcpNoDelay());
 }
 
-void InferenceNode::run() {
+void InferenceNode::run(const NodeLoop& loop) {
+  loop_ = loop;
   // The global queue carries /clock for ros::Time (diagnostics, encoder_info stamps).
   ros::AsyncSpinner spinner(1);
-  spinner.start();
-  while (ros::ok()) {
+  if (loop_.spin_global_queue) spinner.start();
+  while (loop_.running()) {
     queue_.callAvailable(ros::WallDuration(0.1));
     diagnostics_.update();
   }

@@ -23,7 +23,10 @@ void pushBounded(std::deque<T>& q, T value, size_t max) {
 }
 }  // namespace
 
-PolicyNode::PolicyNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh) : nh_(nh), pnh_(pnh) {
+// diagnostics_ is named after the private namespace: inside a nodelet manager
+// ros::this_node would name the manager.
+PolicyNode::PolicyNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh)
+    : nh_(nh), pnh_(pnh), diagnostics_(nh_, pnh_, pnh_.getNamespace()) {
   deterministic_ = pnh_.param("deterministic", true);
   belief_timeout_ = pnh_.param("belief_timeout", 0.1);
   const int seed = pnh_.param("seed", 0);
@@ -62,11 +65,12 @@ PolicyNode::PolicyNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh) : 
            deterministic_ ? "deterministic" : "sampled", belief_timeout_);
 }
 
-void PolicyNode::run() {
+void PolicyNode::run(const NodeLoop& loop) {
+  loop_ = loop;
   // The global queue carries /clock for ros::Time (diagnostics).
   ros::AsyncSpinner spinner(1);
-  spinner.start();
-  while (ros::ok()) {
+  if (loop_.spin_global_queue) spinner.start();
+  while (loop_.running()) {
     // Wake up for the next overdue belief, or at least every 0.1 s.
     double wait = 0.1;
     {

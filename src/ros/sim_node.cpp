@@ -12,7 +12,10 @@
 
 namespace cemrl_ros {
 
-SimNode::SimNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh) : nh_(nh), pnh_(pnh) {
+// diagnostics_ is named after the private namespace: inside a nodelet manager
+// ros::this_node would name the manager.
+SimNode::SimNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh)
+    : nh_(nh), pnh_(pnh), diagnostics_(nh_, pnh_, pnh_.getNamespace()) {
   env_ = std::make_unique<cemrl::Environment>(
       cemrl::EnvConfig::fromYaml(configSection(pnh_, "env")));
 
@@ -83,15 +86,16 @@ SimNode::SimNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh) : nh_(nh
            env_->config().episode_length, env_->dt());
 }
 
-void SimNode::run() {
+void SimNode::run(const NodeLoop& loop) {
+  loop_ = loop;
   // The global queue carries /clock for ros::Time and the diagnostics; ours is served
   // by the stepping loop itself.
   ros::AsyncSpinner spinner(1);
-  spinner.start();
+  if (loop_.spin_global_queue) spinner.start();
   if (mode_ == Mode::Lockstep) {
     // The first transition is only worth publishing once someone can answer it.
     const ros::WallTime give_up = ros::WallTime::now() + ros::WallDuration(startup_timeout_);
-    while (ros::ok() && ros::WallTime::now() < give_up &&
+    while (loop_.running() && ros::WallTime::now() < give_up &&
            (transition_pub_.getNumSubscribers() == 0 || action_sub_.getNumPublishers() == 0)) {
       queue_.callAvailable(ros::WallDuration(0.05));
     }
@@ -193,7 +197,7 @@ bool SimNode::applyPendingReset() {
 }
 
 void SimNode::runLockstep() {
-  while (ros::ok()) {
+  while (loop_.running()) {
     diagnostics_.update();
     if (applyPendingReset()) continue;
     if (paused_) {
@@ -201,12 +205,12 @@ void SimNode::runLockstep() {
       continue;
     }
     const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(action_timeout_);
-    while (!awaited_answered_ && !pending_reset_ && !paused_ && ros::ok()) {
+    while (!awaited_answered_ && !pending_reset_ && !paused_ && loop_.running()) {
       const ros::WallDuration left = deadline - ros::WallTime::now();
       if (left <= ros::WallDuration(0)) break;
       queue_.callAvailable(left);
     }
-    if (pending_reset_ || paused_ || !ros::ok()) continue;
+    if (pending_reset_ || paused_ || !loop_.running()) continue;
     if (!awaited_answered_) {
       ++timeouts_;
       ROS_WARN_THROTTLE(5.0, "sim: no action for step %u within %.2f s: applying zeros (%lu so far)",
@@ -219,7 +223,7 @@ void SimNode::runLockstep() {
 
 void SimNode::runRealTime() {
   ros::WallRate rate(rate_);
-  while (ros::ok()) {
+  while (loop_.running()) {
     queue_.callAvailable();
     diagnostics_.update();
     if (applyPendingReset() || paused_) {

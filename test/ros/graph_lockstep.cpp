@@ -127,7 +127,9 @@ class Graph {
     belief_pub_ = nh_.advertise<TaskBelief>("belief", 10);
   }
 
-  bool connect(double timeout) {
+  // in_one_process: inference and policy are nodelets of one manager, which holds one
+  // subscription per topic for both.
+  bool connect(double timeout, bool in_one_process) {
     const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(timeout);
     for (const char* name :
          {"sim/set_task", "sim/pause", "inference/load_checkpoint", "policy/load_checkpoint"}) {
@@ -142,7 +144,8 @@ class Graph {
     auto connected = [&] {
       return subs_[0].getNumPublishers() >= 2 && subs_[1].getNumPublishers() >= 2 &&
              subs_[2].getNumPublishers() >= 1 && subs_[3].getNumPublishers() >= 1 &&
-             checkpoint_pub_.getNumSubscribers() >= 2 && transition_pub_.getNumSubscribers() >= 3 &&
+             checkpoint_pub_.getNumSubscribers() >= (in_one_process ? 1u : 2u) &&
+             transition_pub_.getNumSubscribers() >= (in_one_process ? 2u : 3u) &&
              belief_pub_.getNumSubscribers() >= 2;
     };
     while (!connected()) {
@@ -784,7 +787,14 @@ TEST_F(GraphLockstep, RejectsBadInputAndKeepsAnswering) {
 TEST_F(GraphLockstep, WholeRunIsConsistent) {
   ASSERT_GT(g_loaded_from, 0u);
   const Log log = runFor(5);
-  const size_t to = log.transitions.size() - 2;  // the last answers may still be in flight
+  // Each topic arrives in order, but the topics race each other (at 3,000 ticks/s with
+  // nodelets, more than a couple of answers can be in flight): stop where the slowest of
+  // beliefs, actions and effort commands has got to.
+  ASSERT_FALSE(log.beliefs.empty() || log.actions.empty() || log.efforts.empty());
+  const ros::Time cut = std::min({log.beliefs.back()->header.stamp, log.actions.back()->header.stamp,
+                                  log.efforts.back()->header.stamp});
+  size_t to = log.transitions.size();
+  while (to > g_loaded_from && log.transitions[to - 1]->header.stamp > cut) --to;
   EXPECT_TRUE(answeredOnce(log, g_loaded_from, to));
   std::cout << "[ graph ] " << to - g_loaded_from << " transitions, " << log.beliefs.size()
             << " beliefs, " << log.actions.size() << " actions" << std::endl;
@@ -845,7 +855,7 @@ int main(int argc, char** argv) {
     ROS_ERROR("graph_lockstep: fixture: %s", e.what());
   }
   ROS_INFO("graph_lockstep: fixture took %.1f s", (ros::WallTime::now() - start).toSec());
-  if (graph.connect(30.0)) {
+  if (graph.connect(30.0, pnh.param("nodelets", false))) {
     g_graph = &graph;
   }
   const int rc = RUN_ALL_TESTS();
