@@ -14,6 +14,8 @@
   <arg name="checkpoint" default="" doc="checkpoint file (model.ckpt) for both nodes; empty: they wait for the checkpoint topic or their load_checkpoint service"/>
   <arg name="deterministic" default="true" doc="true: the policy's mean action (deployment); false: sampled actions (data collection)"/>
   <arg name="policy_seed" default="0" doc="seed of the policy's sampling noise (deterministic:=false)"/>
+  <arg name="ablation" default="checkpoint" doc="policy: what it sees of z: checkpoint (as trained), none, noise (z + N(0, z_noise_std^2)), constant (z = 0)"/>
+  <arg name="z_noise_std" default="5.0" doc="policy: std of the noise ablation"/>
   <arg name="belief_timeout" default="0.1" doc="seconds the policy waits for a transition's belief before acting on the last one (keep below action_timeout)"/>
   <arg name="seed" default="0" doc="sim: seed of episode k is seed + k"/>
   <arg name="task_split" default="test" doc="sim: draw tasks from the train or test task set"/>
@@ -53,6 +55,8 @@
       <param name="deterministic" value="$(arg deterministic)"/>
       <param name="seed" value="$(arg policy_seed)"/>
       <param name="belief_timeout" value="$(arg belief_timeout)"/>
+      <param name="ablation" value="$(arg ablation)"/>
+      <param name="z_noise_std" value="$(arg z_noise_std)"/>
     </group>
     <group unless="$(arg nodelets)">
       <node pkg="cemrl_ros" type="inference_node" name="inference" output="$(arg output)"

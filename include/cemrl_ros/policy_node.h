@@ -35,6 +35,12 @@
 //   ~belief_timeout     double  0.1     s to wait for a transition's belief before acting
 //                                       on the last one; keep it below the sim's
 //                                       action_timeout (lockstep)
+//   ~ablation           string  checkpoint  what the policy sees of z (paper sec. 7.2):
+//                                       checkpoint (the ablation the model was trained
+//                                       with, usually none), none, noise (z + N(0, s^2)),
+//                                       constant (z = 0); the published belief is not
+//                                       changed
+//   ~z_noise_std        double  5.0     s of the noise ablation (seeded by ~seed)
 //   ~diagnostic_period  double  1.0     s between diagnostics (diagnostic_updater)
 //
 // Threads: ticks run on the thread that calls run(); checkpoints are read and checked on
@@ -54,6 +60,7 @@
 #include <urdf/model.h>
 
 #include "cemrl/model/cemrl_model.h"
+#include "cemrl/train/latent_ablation.h"
 #include "cemrl_ros/Action.h"
 #include "cemrl_ros/TaskBelief.h"
 #include "cemrl_ros/Transition.h"
@@ -99,6 +106,8 @@ class PolicyNode {
 
   bool deterministic_ = true;
   double belief_timeout_ = 0.1;
+  std::string ablation_mode_ = "checkpoint";
+  cemrl::LatentAblationConfig ablation_param_;  // ~ablation other than checkpoint
   std::mt19937_64 rng_;
   std::unique_ptr<urdf::Model> urdf_;  // null: no (valid) robot_description
 
@@ -110,6 +119,7 @@ class PolicyNode {
   uint32_t model_version_ = 0;
   Eigen::VectorXf prior_z_;            // prior mean of class 0
   Eigen::MatrixXf obs_z_;              // (O + D) x 1 policy input
+  cemrl::LatentAblation ablation_{cemrl::LatentAblationConfig()};  // on obs_z_'s z
   std::vector<double> effort_limits_;  // N m per actuator; empty: no effort commands
   std::vector<std::string> joint_names_;
 

@@ -32,6 +32,21 @@ PolicyNode::PolicyNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh)
   const int seed = pnh_.param("seed", 0);
   if (!(belief_timeout_ > 0)) throw std::invalid_argument("~belief_timeout must be > 0");
   rng_.seed(static_cast<uint64_t>(seed));
+  ablation_mode_ = pnh_.param<std::string>("ablation", "checkpoint");
+  ablation_param_.seed = static_cast<uint64_t>(seed);
+  if (ablation_mode_ == "noise") {
+    ablation_param_.z_noise_std = pnh_.param("z_noise_std", 5.0);
+  } else if (ablation_mode_ == "constant") {
+    ablation_param_.constant_z = true;
+  } else if (ablation_mode_ != "none" && ablation_mode_ != "checkpoint") {
+    throw std::invalid_argument("~ablation must be checkpoint, none, noise or constant, got '" +
+                                ablation_mode_ + "'");
+  }
+  try {
+    ablation_param_.validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("~z_noise_std: ") + e.what());
+  }
 
   std::string urdf_xml;
   if (!nh_.getParam("robot_description", urdf_xml)) {
@@ -124,6 +139,13 @@ void PolicyNode::install(std::unique_ptr<cemrl::CemrlModel> model, const std::st
     }
   }
 
+  // A model trained on an ablated z acts on the same ablation unless told otherwise.
+  cemrl::LatentAblationConfig ablation = ablation_param_;
+  if (ablation_mode_ == "checkpoint") {
+    ablation = config.ablation;
+    ablation.seed = ablation_param_.seed;
+  }
+
   std::unique_ptr<cemrl::CemrlModel> old;
   {
     std::lock_guard<std::mutex> lock(model_mutex_);
@@ -136,6 +158,7 @@ void PolicyNode::install(std::unique_ptr<cemrl::CemrlModel> model, const std::st
     model_version_ = model_->version;
     prior_z_ = prior_z;
     obs_z_.resize(obs + D, 1);
+    ablation_ = cemrl::LatentAblation(ablation);
     joint_names_ = names;
     effort_limits_ = limits;
     effort_msg_.name = names;
@@ -254,6 +277,7 @@ void PolicyNode::actOnFallback(const Transition& t, const ros::WallTime& receive
 void PolicyNode::act(const Transition& t, const Eigen::VectorXf& z, const ros::WallTime& received) {
   for (int i = 0; i < obs_dim_; ++i) obs_z_(i, 0) = static_cast<float>(t.next_state[i]);
   obs_z_.block(obs_dim_, 0, latent_dim_, 1) = z;
+  ablation_.apply(obs_z_.block(obs_dim_, 0, latent_dim_, 1));
   const Eigen::MatrixXf& a = model_->sac().act(obs_z_, deterministic_, rng_);
 
   action_msg_.header = t.header;
@@ -309,6 +333,7 @@ void PolicyNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
     stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "acting");
   }
   stat.add("actions", deterministic_ ? "deterministic" : "sampled");
+  if (model_) stat.add("z ablation", ablation_.config().describe());
   stat.add("actions published", actions_);
   stat.add("actions on the last belief (stale or missing)", on_last_belief_);
   stat.add("actions on the prior (no belief)", on_prior_);

@@ -289,6 +289,7 @@ std::string g_dir, g_ckpt_a, g_ckpt_b;
 std::unique_ptr<cemrl::CemrlModel> g_model_a, g_model_b;
 std::map<std::string, double> g_effort_limits;  // from robot_description
 size_t g_loaded_from = 0;                       // first transition answered with a model
+bool g_policy_constant_z = false;  // the policy runs ~ablation constant (its actions: the model at z = 0)
 // Counters once both nodes had the first model: they must not grow after that. (Which
 // node loads first is a race; if the policy wins, its first answers may come from the
 // prior, and the sim may time out once: that is startup, not a fault.)
@@ -472,7 +473,7 @@ testing::AssertionResult replay(const Log& log, size_t from, size_t to, cemrl::C
       if (a.model_version != model.version)
         return fail() << "action of version " << a.model_version;
       obs_z.topRows(kStateDim) = f(t.next_state);
-      for (int d = 0; d < kLatent; ++d) obs_z(kStateDim + d, 0) = b.z[d];
+      for (int d = 0; d < kLatent; ++d) obs_z(kStateDim + d, 0) = g_policy_constant_z ? 0.0f : b.z[d];
       const Eigen::MatrixXf& expected = model.sac().act(obs_z, true, rng);
       for (int j = 0; j < kActionDim; ++j) {
         if (std::abs(a.action[j] - expected(j, 0)) > 1e-5) {
@@ -855,6 +856,7 @@ int main(int argc, char** argv) {
     ROS_ERROR("graph_lockstep: fixture: %s", e.what());
   }
   ROS_INFO("graph_lockstep: fixture took %.1f s", (ros::WallTime::now() - start).toSec());
+  g_policy_constant_z = pnh.param("policy_constant_z", false);
   if (graph.connect(30.0, pnh.param("nodelets", false))) {
     g_graph = &graph;
   }
