@@ -5,6 +5,10 @@ env:
   robot: half_cheetah         # models/half_cheetah.xml
   episode_length: 200          # steps of 0.05 s, then truncated
   frame_skip: 5               # physics steps (0.01 s) per env step
+  # Released layout: 20 values with the torso's x. Left out (19 values): even in 200-step
+  # episodes x reaches 30 m at 3 m/s; a run with it stayed at |v - goal| 1.3 m/s for 90k
+  # steps, where the non-stationary one (without it) was at 0.6.
+  observe_forward_position: false
   ctrl_cost_weight: 0.05      # reward -= weight * sum(a^2)
   reset_noise:
     qpos: 0.1                 # qpos += U(-0.1, 0.1)
