@@ -2,7 +2,7 @@
 
 #include <limits>
 
-#include "cemrl/env/robot.h"
+#include "cemrl/env/planar_robot.h"
 
 namespace cemrl {
 
@@ -12,17 +12,11 @@ namespace cemrl {
 // s = (qpos, qvel) (everything but rootx and rootz positions), z > 0.7
 // (z = qpos[rootz], the torso height) and |qpos[rooty]| < 0.2; the z range can be
 // replaced.
-class Hopper : public Robot {
+class Hopper : public PlanarRobot {
  public:
   explicit Hopper(const MujocoSim& sim);
 
   std::string name() const override { return "hopper"; }
-  int observationDim() const override;
-  void observe(const MujocoSim& sim, Eigen::Ref<Eigen::VectorXd> out) const override;
-  double forwardPosition(const MujocoSim& sim) const override;
-  const std::vector<std::string>& actuatedJoints() const override { return actuated_; }
-  std::string baseBody() const override { return "torso"; }
-  int forwardPositionIndex() const override { return static_cast<int>(observed_qpos_.size()); }
 
   bool hasHealthCheck() const override { return true; }
   bool healthy(const MujocoSim& sim) const override;
@@ -36,15 +30,8 @@ class Hopper : public Robot {
   static constexpr double kMaxState = 100.0;   // |s[2:]| below this
 
  private:
-  std::vector<int> observed_qpos_;
-  std::vector<int> observed_qvel_;
-  int rootx_qpos_ = 0;
-  int rootz_qpos_ = 0;
-  int rooty_qpos_ = 0;
-  int torso_body_ = 0;
   double z_low_ = kDefaultZLow;
   double z_high_ = kDefaultZHigh;
-  std::vector<std::string> actuated_;
 };
 
 }  // namespace cemrl

@@ -1,6 +1,6 @@
 #pragma once
 
-#include "cemrl/env/robot.h"
+#include "cemrl/env/planar_robot.h"
 
 namespace cemrl {
 
@@ -8,17 +8,11 @@ namespace cemrl {
 // (cemrl.md section 6): qpos without rootx (8), torso position (3), qvel (9): 20
 // values. Healthy while 0.8 < z < 2 (z = qpos[rootz], the torso height) and
 // |qpos[rooty]| < 1 (model_facts.md); the z range can be replaced.
-class Walker2d : public Robot {
+class Walker2d : public PlanarRobot {
  public:
   explicit Walker2d(const MujocoSim& sim);
 
   std::string name() const override { return "walker2d"; }
-  int observationDim() const override;
-  void observe(const MujocoSim& sim, Eigen::Ref<Eigen::VectorXd> out) const override;
-  double forwardPosition(const MujocoSim& sim) const override;
-  const std::vector<std::string>& actuatedJoints() const override { return actuated_; }
-  std::string baseBody() const override { return "torso"; }
-  int forwardPositionIndex() const override { return static_cast<int>(observed_qpos_.size()); }
 
   bool hasHealthCheck() const override { return true; }
   bool healthy(const MujocoSim& sim) const override;
@@ -31,15 +25,8 @@ class Walker2d : public Robot {
   static constexpr double kMaxAngle = 1.0;      // rad, |torso angle| below this
 
  private:
-  std::vector<int> observed_qpos_;
-  std::vector<int> observed_qvel_;
-  int rootx_qpos_ = 0;
-  int rootz_qpos_ = 0;
-  int rooty_qpos_ = 0;
-  int torso_body_ = 0;
   double z_low_ = kDefaultZLow;
   double z_high_ = kDefaultZHigh;
-  std::vector<std::string> actuated_;
 };
 
 }  // namespace cemrl

@@ -9,33 +9,7 @@ const std::vector<std::string> kJoints = {"rootx",       "rootz",     "rooty",
                                           "thigh_joint", "leg_joint", "foot_joint"};
 }
 
-Hopper::Hopper(const MujocoSim& sim) : actuated_(kJoints.begin() + 3, kJoints.end()) {
-  for (const auto& joint : kJoints) {
-    if (joint != "rootx") observed_qpos_.push_back(sim.qposAddress(joint));
-    observed_qvel_.push_back(sim.dofAddress(joint));
-  }
-  rootx_qpos_ = sim.qposAddress("rootx");
-  rootz_qpos_ = sim.qposAddress("rootz");
-  rooty_qpos_ = sim.qposAddress("rooty");
-  torso_body_ = sim.bodyId("torso");
-  checkActuators(sim, name(), actuated_);
-}
-
-int Hopper::observationDim() const {
-  return static_cast<int>(observed_qpos_.size() + 3 + observed_qvel_.size());
-}
-
-void Hopper::observe(const MujocoSim& sim, Eigen::Ref<Eigen::VectorXd> out) const {
-  const mjData* d = sim.data();
-  int k = 0;
-  for (int adr : observed_qpos_) out[k++] = d->qpos[adr];
-  for (int i = 0; i < 3; ++i) out[k++] = d->xpos[3 * torso_body_ + i];
-  for (int adr : observed_qvel_) out[k++] = d->qvel[adr];
-}
-
-double Hopper::forwardPosition(const MujocoSim& sim) const {
-  return sim.data()->qpos[rootx_qpos_];
-}
+Hopper::Hopper(const MujocoSim& sim) : PlanarRobot(sim, "hopper", kJoints) {}
 
 bool Hopper::healthy(const MujocoSim& sim) const {
   const mjModel* m = sim.model();
