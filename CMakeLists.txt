@@ -24,6 +24,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(mujoco REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
 find_package(urdfdom REQUIRED)
 
 file(GLOB CEMRL_MSG_FILES RELATIVE ${PROJECT_SOURCE_DIR}/msg CONFIGURE_DEPENDS msg/*.msg)
@@ -44,7 +45,7 @@ catkin_package(
 file(GLOB_RECURSE CEMRL_CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp)
 add_library(cemrl_core ${CEMRL_CORE_SOURCES})
 target_include_directories(cemrl_core PUBLIC include)
-target_link_libraries(cemrl_core PUBLIC Eigen3::Eigen mujoco::mujoco yaml-cpp)
+target_link_libraries(cemrl_core PUBLIC Eigen3::Eigen mujoco::mujoco yaml-cpp Threads::Threads)
 # Where the tools and tests find models/ and config/ when run from the build tree.
 target_compile_definitions(cemrl_core PUBLIC
   CEMRL_PACKAGE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,4 +1,5 @@
-// Learning benchmarks of our own network code, one thread: a full SAC update, the CEMRL
+// Learning benchmarks of our own network code, one thread (and the SAC update once more
+// with SacConfig::threads = 2, key sac_update_2t): a full SAC update, the CEMRL
 // ELBO training step (PEARL widths and the released widths) and the per-tick latencies
 // (belief over the context window, deterministic policy forward at batch 1).
 // bench/pytorch_baseline.py does the same computations in PyTorch and
@@ -192,8 +193,9 @@ void timeLatency(const char* key, const Options& opt, Call call) {
 }
 
 // ------------------------------------------------------------------ benchmarks
-void benchSac(const Options& opt) {
+void benchSac(const Options& opt, const char* key, int threads) {
   cemrl::SacConfig config;
+  config.threads = threads;
   config.obs_dim = kObs;
   config.latent_dim = kLatent;
   config.action_dim = kAction;
@@ -211,7 +213,7 @@ void benchSac(const Options& opt) {
   batch.next_z = batch.z;
   batch.not_done.setOnes();
   const double flops = sacFlops(kBatch);
-  timeStep("sac_update", opt, 20, flops, [&] { sac.update(batch, rng); });
+  timeStep(key, opt, 20, flops, [&] { sac.update(batch, rng); });
 }
 
 // Windows of the ELBO batch: most full, every 8th one shorter (episode starts), none empty.
@@ -351,7 +353,9 @@ int main(int argc, char** argv) {
   std::printf("SETTING ours_simd %s\n", simd);
   std::fflush(stdout);
 
-  if (opt.wanted("sac_update")) benchSac(opt);
+  if (opt.wanted("sac_update")) benchSac(opt, "sac_update", 1);
+  // SacConfig::threads = 2: the critics side by side (the same result as 1 thread).
+  if (opt.wanted("sac_update_2t")) benchSac(opt, "sac_update_2t", 2);
   if (opt.wanted("elbo_200")) benchElbo(opt, "elbo_200", 200, 200, 20);
   if (opt.wanted("elbo_470")) benchElbo(opt, "elbo_470", 470, 270, 8);
   if (opt.wanted("belief_t10")) benchBelief(opt, "belief_t10", 10);

@@ -9,6 +9,7 @@ env:
   robot: half_cheetah
   episode_length: 200
   frame_skip: 5
+  observe_forward_position: false   # as cheetah_stationary_vel.yaml (why: there)
   ctrl_cost_weight: 0.05
   reset_noise:
     qpos: 0.1
@@ -48,6 +49,7 @@ sac:
   lr: 3.0e-4
   gamma: 0.99
   tau: 5.0e-3
+  threads: 2                  # update threads, 1 or 2: the same result, 2 is 1.9x faster
 train:
   context_mode: pearl         # cemrl | pearl
   pearl_episodes_per_task: 2  # collection: episodes in a row on one task (PEARL: 400 prior steps)

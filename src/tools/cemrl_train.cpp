@@ -1,4 +1,4 @@
-// cemrl_train --config <yaml> --out <dir> [--resume] [--epochs N]
+// cemrl_train --config <yaml> --out <dir> [--resume] [--epochs N] [--threads 1|2]
 // ROS-free CEMRL training, in-process at full speed, on the same core as the nodes.
 #include <cmath>
 #include <cstdio>
@@ -22,17 +22,22 @@ int run(int argc, char** argv) {
   std::string config_path, out_dir;
   bool resume = false;
   int epochs = -1;
+  int threads = 0;
   app.add_option("--config", config_path, "YAML config (env, encoder, decoder, "
                  "reconstruction, sac, train, eval sections)")->required()->check(CLI::ExistingFile);
   app.add_option("--out", out_dir, "output directory: checkpoint.ckpt (with the "
                  "replay buffer), model.ckpt, progress.csv")->required();
   app.add_flag("--resume", resume, "continue from the checkpoint in --out");
   app.add_option("--epochs", epochs, "override train.epochs (total, counting resumed epochs)");
+  app.add_option("--threads", threads, "SAC update threads, 1 or 2 (override sac.threads; "
+                 "the result is the same, 2 is faster on two free cores)")
+      ->check(CLI::Range(1, 2));
   CLI11_PARSE(app, argc, argv);
 
   try {
     cemrl::CemrlConfig config = cemrl::CemrlConfig::fromFile(config_path);
     if (epochs >= 0) config.train.epochs = epochs;
+    if (threads > 0) config.sac.threads = threads;  // not in config.yaml: resume still matches
     if (!resume && std::filesystem::exists(out_dir + "/checkpoint.ckpt")) {
       std::fprintf(stderr, "%s already holds a run: pass --resume to continue it, or choose "
                    "another --out\n", out_dir.c_str());

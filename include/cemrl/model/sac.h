@@ -7,10 +7,13 @@
 #include <utility>
 #include <vector>
 
+#include <memory>
+
 #include "cemrl/nn/adam.h"
 #include "cemrl/nn/mlp.h"
 #include "cemrl/nn/param.h"
 #include "cemrl/nn/tanh_gaussian.h"
+#include "cemrl/nn/task_pair.h"
 #include "cemrl/nn/types.h"
 
 namespace cemrl {
@@ -28,6 +31,9 @@ struct SacConfig {
   std::optional<double> target_entropy;  // unset: -action_dim
   double initial_log_alpha = 0.0;
   std::uint64_t seed = 0;  // network initialisation
+  // Threads of update(): 2 runs the two critics' work side by side (nn::TaskPair); the
+  // result is the same to the bit as with 1.
+  int threads = 1;
 };
 
 // One minibatch, one column per sample. not_done = 1 - done, where a time-limit
@@ -84,6 +90,9 @@ struct SacLosses {
 //      PyTorch rejects that in-place change.)
 //   6. Polyak: target <- tau * critic + (1 - tau) * target, from the stepped critics.
 // The rng draws eps (A x B) then eps' (A x B), column by column.
+// With threads = 2 the critics' work (and a' with the target critics) runs beside the
+// policy's on a second thread, the same arithmetic in the same order per network: the
+// same bits as one thread, 1.9x faster on two free cores (bench/learning_bench).
 //
 // Not copyable (the optimisers point into the networks); movable.
 // At constant batch size neither update() nor act() touches the heap, and act() keeps
@@ -144,6 +153,10 @@ class Sac {
   std::vector<std::pair<std::string, nn::Adam<Scalar>*>> namedOptimizers();
   std::vector<std::pair<std::string, const nn::Adam<Scalar>*>> namedOptimizers() const;
 
+  // update()'s threads (1 or 2; see SacConfig::threads), e.g. for a resumed run.
+  void setThreads(int threads);
+  int threads() const { return pair_->threads(); }
+
   Scalar logAlpha() const { return log_alpha_(0, 0); }
   void setLogAlpha(Scalar log_alpha) { log_alpha_(0, 0) = log_alpha; }
   Scalar alpha() const;
@@ -165,14 +178,24 @@ class Sac {
   // Policy forward on [obs; z] with noise eps: fills a_new_ (in sza_new_) and log_pi_.
   void policyForward(const nn::ConstRef<Scalar>& obs, const nn::ConstRef<Scalar>& z,
                      const nn::ConstRef<Scalar>& eps);
-  // Actor loss from the last policyForward; optional backward into the policy grads.
-  Scalar actorFromForward(Scalar alpha, bool with_grad);
+  // Actor loss from the last policyForward; optional backward into the policy grads,
+  // with beside() run next to that backward (it must not touch the policy's caches).
+  template <typename Beside>
+  Scalar actorFromForward(Scalar alpha, bool with_grad, Beside&& beside);
   // d(sum dq . Q)/da at the critic's last forward (A x B), in buffers (one per layer).
   const Mat& actionGradient(const nn::Mlp<Scalar>& critic, const Mat& dq,
                             std::vector<Mat>& buffers);
-  // y_ from the next states, the target critics and the current policy.
-  void criticTarget(const SacBatch<Scalar>& batch, const nn::ConstRef<Scalar>& next_eps,
-                    Scalar alpha);
+  // a' ~ pi(.|s', z') into next_sza_ and next_head_, in buffers of its own (not the
+  // policy's caches, so that it can run beside the actor's backward).
+  void nextAction(const SacBatch<Scalar>& batch, const nn::ConstRef<Scalar>& next_eps);
+  // y_ from the target critics' last forward (on next_sza_) and next_head_'s log pi.
+  void targetValue(const SacBatch<Scalar>& batch, Scalar alpha);
+  // sza_ = [s; z; a] of the batch.
+  void fillCriticInput(const SacBatch<Scalar>& batch);
+  // Q_i(s, z, a) - y into dq; with_grad: its backward into the critic's grads.
+  Scalar criticStep(nn::Mlp<Scalar>& critic, Mat& dq, bool with_grad);
+  // The policy's forward at its current weights into buffers of the caller's.
+  const Mat& forwardPolicy(const nn::ConstRef<Scalar>& in, std::vector<Mat>& hidden) const;
 
   SacConfig config_;
   nn::Index o_, d_, a_;  // obs, latent, action dims
@@ -198,6 +221,12 @@ class Sac {
   Row d_log_prob_;                                    // 1 x B
   Mat d_policy_out_;                                  // 2A x B
   Mat dq_critic1_, dq_critic2_;                       // 1 x B, critic loss w.r.t. Q_i
+
+  // nextAction()'s buffers: the target's own policy forward and head.
+  std::vector<Mat> next_hidden_;
+  nn::TanhGaussian<Scalar> next_head_;
+
+  std::unique_ptr<nn::TaskPair> pair_;  // update()'s threads
 
   // act() buffers: its own forward (no cache shared with training) and head.
   std::vector<Mat> act_hidden_;

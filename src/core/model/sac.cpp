@@ -28,6 +28,7 @@ SacConfig validated(const SacConfig& c) {
   if (!(c.tau >= 0.0 && c.tau <= 1.0)) fail("tau must lie in [0, 1]");
   if (c.target_entropy && !std::isfinite(*c.target_entropy)) fail("target_entropy must be finite");
   if (!std::isfinite(c.initial_log_alpha)) fail("initial_log_alpha must be finite");
+  if (c.threads != 1 && c.threads != 2) fail("threads must be 1 or 2");
   return c;
 }
 
@@ -84,7 +85,16 @@ Sac<Scalar>::Sac(const SacConfig& config, std::mt19937_64&& init_rng)
       q1_adam_(q1_params_, config.q_lr),
       q2_adam_(q2_params_, config.q_lr),
       alpha_adam_(log_alpha_params_, config.alpha_lr),
+      next_hidden_(policy_.layers().size()),
+      pair_(std::make_unique<nn::TaskPair>(config.threads)),
       act_hidden_(policy_.layers().size()) {}
+
+template <typename Scalar>
+void Sac<Scalar>::setThreads(int threads) {
+  if (threads == pair_->threads()) return;
+  if (threads != 1 && threads != 2) throw std::invalid_argument("Sac: threads must be 1 or 2");
+  pair_ = std::make_unique<nn::TaskPair>(threads);
+}
 
 template <typename Scalar>
 Scalar Sac<Scalar>::alpha() const {
@@ -116,25 +126,32 @@ template <typename Scalar>
 const typename Sac<Scalar>::Mat& Sac<Scalar>::act(const nn::ConstRef<Scalar>& obs_z,
                                                   bool deterministic, std::mt19937_64& rng) {
   nn::requireShape("Sac::act", "input [s; z]", obs_z.rows(), obs_z.cols(), o_ + d_, -1);
-  // Same arithmetic as Mlp::forward, but into act()'s own buffers: the training
-  // forward caches stay sized for the training batch.
-  const auto& layers = policy_.layers();
   const Index b = obs_z.cols();
-  for (std::size_t i = 0; i < layers.size(); ++i) {
-    Mat& h = act_hidden_[i];
-    h.resize(layers[i].outFeatures(), b);
-    if (i == 0)
-      nn::gemm<Scalar>(h, layers[i].weight(), false, obs_z, false, false);
-    else
-      nn::gemm<Scalar>(h, layers[i].weight(), false, act_hidden_[i - 1], false, false);
-    h.colwise() += layers[i].bias();
-    if (i + 1 < layers.size()) h = h.cwiseMax(Scalar(0));
-  }
+  forwardPolicy(obs_z, act_hidden_);
   const Mat& out = act_hidden_.back();
   if (deterministic) return act_head_.deterministic(out.topRows(a_));
   act_eps_.resize(a_, b);
   nn::fillNormal(act_eps_, rng);
   return act_head_.forward(out.topRows(a_), out.bottomRows(a_), act_eps_);
+}
+
+template <typename Scalar>
+const typename Sac<Scalar>::Mat& Sac<Scalar>::forwardPolicy(const nn::ConstRef<Scalar>& in,
+                                                            std::vector<Mat>& hidden) const {
+  // Mlp::forward's arithmetic (the same bits), without its caches.
+  const auto& layers = policy_.layers();
+  const Index b = in.cols();
+  for (std::size_t i = 0; i < layers.size(); ++i) {
+    Mat& h = hidden[i];
+    h.resize(layers[i].outFeatures(), b);
+    if (i == 0)
+      nn::gemm<Scalar>(h, layers[i].weight(), false, in, false, false);
+    else
+      nn::gemm<Scalar>(h, layers[i].weight(), false, hidden[i - 1], false, false);
+    h.colwise() += layers[i].bias();
+    if (i + 1 < layers.size()) h = h.cwiseMax(Scalar(0));
+  }
+  return hidden.back();
 }
 
 template <typename Scalar>
@@ -186,25 +203,35 @@ void Sac<Scalar>::policyForward(const nn::ConstRef<Scalar>& obs, const nn::Const
 }
 
 template <typename Scalar>
-Scalar Sac<Scalar>::actorFromForward(Scalar alpha, bool with_grad) {
+template <typename Beside>
+Scalar Sac<Scalar>::actorFromForward(Scalar alpha, bool with_grad, Beside&& beside) {
   const Scalar b = static_cast<Scalar>(sza_new_.cols());
-  const Mat& q1 = q1_.forward(sza_new_);
-  const Mat& q2 = q2_.forward(sza_new_);
+  pair_->run([&] { q1_.forward(sza_new_); }, [&] { q2_.forward(sza_new_); });
+  const Mat& q1 = q1_.output();
+  const Mat& q2 = q2_.output();
   q_min_ = q1.cwiseMin(q2);
   const Scalar loss = (alpha * log_pi_.sum() - q_min_.sum()) / b;
-  if (!with_grad) return loss;
+  if (!with_grad) {
+    beside();
+    return loss;
+  }
 
   // d loss / d min(Q1, Q2) = -1/B goes to the smaller critic (Q1 on ties).
   dq1_ = (q1.array() <= q2.array()).template cast<Scalar>() * (Scalar(-1) / b);
   dq2_ = (q1.array() > q2.array()).template cast<Scalar>() * (Scalar(-1) / b);
-  d_action_ = actionGradient(q1_, dq1_, q1_action_grad_);
-  d_action_ += actionGradient(q2_, dq2_, q2_action_grad_);
+  pair_->run([&] { actionGradient(q1_, dq1_, q1_action_grad_); },
+             [&] { actionGradient(q2_, dq2_, q2_action_grad_); });
+  d_action_ = q1_action_grad_[0] + q2_action_grad_[0];
   d_log_prob_.setConstant(alpha / b);
   head_.backward(d_action_, d_log_prob_);
   d_policy_out_.topRows(a_) = head_.meanGrad();
   d_policy_out_.bottomRows(a_) = head_.logStdGrad();
-  policy_.zeroGrad();
-  policy_.backward(d_policy_out_, false);
+  pair_->run(
+      [&] {
+        policy_.zeroGrad();
+        policy_.backward(d_policy_out_, false);
+      },
+      beside);
   return loss;
 }
 
@@ -236,19 +263,42 @@ const typename Sac<Scalar>::Mat& Sac<Scalar>::actionGradient(const nn::Mlp<Scala
 }
 
 template <typename Scalar>
-void Sac<Scalar>::criticTarget(const SacBatch<Scalar>& batch, const nn::ConstRef<Scalar>& next_eps,
-                               Scalar alpha) {
+void Sac<Scalar>::nextAction(const SacBatch<Scalar>& batch, const nn::ConstRef<Scalar>& next_eps) {
   next_sz_.topRows(o_) = batch.next_obs;
   next_sz_.bottomRows(d_) = batch.next_z;
-  const Mat& out = policy_.forward(next_sz_);
-  const Mat& next_action = head_.forward(out.topRows(a_), out.bottomRows(a_), next_eps);
+  const Mat& out = forwardPolicy(next_sz_, next_hidden_);
+  const Mat& next_action = next_head_.forward(out.topRows(a_), out.bottomRows(a_), next_eps);
   next_sza_.topRows(o_ + d_) = next_sz_;
   next_sza_.bottomRows(a_) = next_action;
-  const Mat& tq1 = target_q1_.forward(next_sza_);
-  const Mat& tq2 = target_q2_.forward(next_sza_);
-  y_.array() =
-      batch.reward.array() + gamma_ * batch.not_done.array() *
-                                 (tq1.array().min(tq2.array()) - alpha * head_.logProb().array());
+}
+
+template <typename Scalar>
+void Sac<Scalar>::targetValue(const SacBatch<Scalar>& batch, Scalar alpha) {
+  y_.array() = batch.reward.array() +
+               gamma_ * batch.not_done.array() *
+                   (target_q1_.output().array().min(target_q2_.output().array()) -
+                    alpha * next_head_.logProb().array());
+}
+
+template <typename Scalar>
+void Sac<Scalar>::fillCriticInput(const SacBatch<Scalar>& batch) {
+  sza_.topRows(o_) = batch.obs;
+  sza_.middleRows(o_, d_) = batch.z;
+  sza_.bottomRows(a_) = batch.action;
+}
+
+template <typename Scalar>
+Scalar Sac<Scalar>::criticStep(nn::Mlp<Scalar>& critic, Mat& dq, bool with_grad) {
+  // 0.5 * mean((Q - y)^2); gradient (Q - y) / B.
+  const Scalar inv_b = Scalar(1) / static_cast<Scalar>(sza_.cols());
+  dq = critic.forward(sza_) - y_;
+  const Scalar loss = Scalar(0.5) * dq.squaredNorm() * inv_b;
+  if (with_grad) {
+    dq *= inv_b;
+    critic.zeroGrad();
+    critic.backward(dq, false);
+  }
+  return loss;
 }
 
 template <typename Scalar>
@@ -261,7 +311,7 @@ Scalar Sac<Scalar>::actorLoss(const nn::ConstRef<Scalar>& obs, const nn::ConstRe
   nn::requireShape("Sac::actorLoss", "eps", eps.rows(), eps.cols(), a_, b);
   resizeBuffers(b);
   policyForward(obs, z, eps);
-  return actorFromForward(alpha, with_grad);
+  return actorFromForward(alpha, with_grad, [] {});
 }
 
 template <typename Scalar>
@@ -272,24 +322,13 @@ std::pair<Scalar, Scalar> Sac<Scalar>::criticLoss(const SacBatch<Scalar>& batch,
   const Index b = batch.size();
   nn::requireShape("Sac::criticLoss", "next_eps", next_eps.rows(), next_eps.cols(), a_, b);
   resizeBuffers(b);
-  criticTarget(batch, next_eps, alpha);
-  sza_.topRows(o_) = batch.obs;
-  sza_.middleRows(o_, d_) = batch.z;
-  sza_.bottomRows(a_) = batch.action;
-  const Scalar inv_b = Scalar(1) / static_cast<Scalar>(b);
-  // 0.5 * mean((Q - y)^2); gradient (Q - y) / B.
-  dq_critic1_ = q1_.forward(sza_) - y_;
-  dq_critic2_ = q2_.forward(sza_) - y_;
-  const Scalar loss1 = Scalar(0.5) * dq_critic1_.squaredNorm() * inv_b;
-  const Scalar loss2 = Scalar(0.5) * dq_critic2_.squaredNorm() * inv_b;
-  if (with_grad) {
-    dq_critic1_ *= inv_b;
-    dq_critic2_ *= inv_b;
-    q1_.zeroGrad();
-    q2_.zeroGrad();
-    q1_.backward(dq_critic1_, false);
-    q2_.backward(dq_critic2_, false);
-  }
+  nextAction(batch, next_eps);
+  pair_->run([&] { target_q1_.forward(next_sza_); }, [&] { target_q2_.forward(next_sza_); });
+  targetValue(batch, alpha);
+  fillCriticInput(batch);
+  Scalar loss1 = 0, loss2 = 0;
+  pair_->run([&] { loss1 = criticStep(q1_, dq_critic1_, with_grad); },
+             [&] { loss2 = criticStep(q2_, dq_critic2_, with_grad); });
   return {loss1, loss2};
 }
 
@@ -302,31 +341,51 @@ SacLosses Sac<Scalar>::update(const SacBatch<Scalar>& batch, std::mt19937_64& rn
   nn::fillNormal(next_eps_, rng);
   SacLosses out;
 
-  // 1-2. Sample from the policy, then the temperature step (log pi is a constant there).
-  policyForward(batch.obs, batch.z, eps_);
-  const Scalar entropy_gap = log_pi_.mean() + target_entropy_;
-  out.alpha_loss = -static_cast<double>(log_alpha_(0, 0)) * static_cast<double>(entropy_gap);
-  log_alpha_grad_(0, 0) = -entropy_gap;
-  alpha_adam_.step();
+  // Two threads: a', the target critics and each critic's own work go beside the
+  // policy's; every gradient is computed before any parameter it depends on moves.
+  // 1-2. Sample from the policy, then the temperature step (log pi is a constant there);
+  // beside them a' ~ pi(.|s', z') for 4 (its own buffers).
+  pair_->run(
+      [&] {
+        policyForward(batch.obs, batch.z, eps_);
+        const Scalar entropy_gap = log_pi_.mean() + target_entropy_;
+        out.alpha_loss =
+            -static_cast<double>(log_alpha_(0, 0)) * static_cast<double>(entropy_gap);
+        log_alpha_grad_(0, 0) = -entropy_gap;
+        alpha_adam_.step();
+      },
+      [&] { nextAction(batch, next_eps_); });
   const Scalar alpha = std::exp(log_alpha_(0, 0));
   out.alpha = static_cast<double>(alpha);
   out.log_pi_mean = static_cast<double>(log_pi_.mean());
 
-  // 3. Actor gradient (policy grads), 4. critic gradients; no parameter has moved yet.
-  out.policy_loss = static_cast<double>(actorFromForward(alpha, true));
-  const auto [l1, l2] = criticLoss(batch, next_eps_, alpha, true);
+  // 3. Actor gradient (policy grads), the target critics beside its backward; 4. the
+  // critic target, then per critic its gradient, 5. its step and 6. its target's Polyak
+  // step, the policy's step with the first.
+  out.policy_loss = static_cast<double>(actorFromForward(alpha, true, [&] {
+    target_q1_.forward(next_sza_);
+    target_q2_.forward(next_sza_);
+  }));
+  targetValue(batch, alpha);
+  fillCriticInput(batch);
+  Scalar l1 = 0, l2 = 0;
+  pair_->run(
+      [&] {
+        policy_adam_.step();
+        l1 = criticStep(q1_, dq_critic1_, true);
+        q1_adam_.step();
+        nn::polyakUpdate(target_q1_params_, q1_params_, tau_);
+      },
+      [&] {
+        l2 = criticStep(q2_, dq_critic2_, true);
+        q2_adam_.step();
+        nn::polyakUpdate(target_q2_params_, q2_params_, tau_);
+      });
   out.q1_loss = static_cast<double>(l1);
   out.q2_loss = static_cast<double>(l2);
-  out.q1_mean = static_cast<double>(q1_.output().mean());
+  out.q1_mean = static_cast<double>(q1_.output().mean());  // the forward before the step
   out.q2_mean = static_cast<double>(q2_.output().mean());
   out.q_target_mean = static_cast<double>(y_.mean());
-
-  // 5. Optimiser steps, 6. targets follow the stepped critics.
-  policy_adam_.step();
-  q1_adam_.step();
-  q2_adam_.step();
-  nn::polyakUpdate(target_q1_params_, q1_params_, tau_);
-  nn::polyakUpdate(target_q2_params_, q2_params_, tau_);
   return out;
 }
 

@@ -115,12 +115,14 @@ CemrlConfig CemrlConfig::fromYaml(const YAML::Node& root) {
     c.sac.target_entropy = sac.get("target_entropy", 0.0);
   }
   c.sac.initial_log_alpha = sac.get("initial_log_alpha", c.sac.initial_log_alpha);
+  c.sac.threads = sac.get("threads", c.sac.threads);
   sac.finish();
   c.sac.obs_dim = obs;
   c.sac.action_dim = act;
   c.sac.latent_dim = c.encoder.latent_dim;
   require(c.sac.gamma > 0 && c.sac.gamma <= 1 && c.sac.tau > 0 && c.sac.tau <= 1,
           "sac: gamma and tau must be in (0, 1]");
+  require(c.sac.threads == 1 || c.sac.threads == 2, "sac: threads must be 1 or 2");
 
   ConfigReader tr(top.child("train"), "train");
   auto& t = c.train;

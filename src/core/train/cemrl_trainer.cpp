@@ -388,7 +388,8 @@ void CemrlTrainer::resume() {
     reconstruction->setPearlContext(&pearl_context_);
   }
 
-  // All read: commit.
+  // All read: commit. The threads are this run's choice (they change no result).
+  model->sac().setThreads(config_.sac.threads);
   model_ = std::move(model);
   buffer_ = std::move(buffer);
   reconstruction_ = std::move(reconstruction);

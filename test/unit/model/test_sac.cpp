@@ -383,6 +383,49 @@ TEST(SacUpdate, SameSeedSameParametersDifferentSeedDifferent) {
     EXPECT_EQ(a->q1Optimizer().secondMoments()[k], b->q1Optimizer().secondMoments()[k]);
 }
 
+// threads = 2 splits the critics' work over two threads: the same bits as one thread, at
+// a small shape and at the cheetah's (where gemm packs, in per-thread buffers).
+TEST(SacUpdate, TwoThreadsGiveTheSameBitsAsOne) {
+  struct Shape {
+    SacConfig config;
+    Index batch;
+    int updates;
+  };
+  SacConfig small = smallConfig(31);
+  SacConfig cheetah;
+  cheetah.obs_dim = 20;
+  cheetah.latent_dim = 1;
+  cheetah.action_dim = 6;
+  cheetah.seed = 32;
+  for (const Shape& shape : {Shape{small, 16, 30}, Shape{cheetah, 256, 4}}) {
+    auto run = [&](int threads, std::vector<SacLosses>& losses) {
+      SacConfig c = shape.config;
+      c.threads = threads;
+      auto agent = std::make_unique<Sac<float>>(c);
+      std::mt19937_64 data_rng(5), update_rng(6);
+      for (int i = 0; i < shape.updates; ++i)
+        losses.push_back(agent->update(randomBatch<float>(c, shape.batch, data_rng), update_rng));
+      return agent;
+    };
+    std::vector<SacLosses> l1, l2;
+    const auto one = run(1, l1), two = run(2, l2);
+    const auto n1 = one->namedParams(), n2 = two->namedParams();
+    for (std::size_t k = 0; k < n1.size(); ++k)
+      EXPECT_TRUE(bitIdentical(*n1[k].second, *n2[k].second)) << n1[k].first;
+    for (std::size_t i = 0; i < l1.size(); ++i) {
+      EXPECT_EQ(l1[i].q1_loss, l2[i].q1_loss) << i;
+      EXPECT_EQ(l1[i].q2_loss, l2[i].q2_loss) << i;
+      EXPECT_EQ(l1[i].policy_loss, l2[i].policy_loss) << i;
+      EXPECT_EQ(l1[i].q_target_mean, l2[i].q_target_mean) << i;
+      EXPECT_EQ(l1[i].alpha, l2[i].alpha) << i;
+    }
+    EXPECT_EQ(one->q2Optimizer().secondMoments(), two->q2Optimizer().secondMoments());
+  }
+  SacConfig bad = smallConfig(1);
+  bad.threads = 3;
+  EXPECT_THROW(Sac<float>{bad}, std::invalid_argument);
+}
+
 // The optimisers and parameter lists point into the networks' heap buffers, which a
 // move carries along: a moved agent trains exactly like one that never moved.
 TEST(SacUpdate, MovedAgentTrainsLikeTheOriginal) {
@@ -495,11 +538,14 @@ TEST(SacAct, DeterministicIsTanhOfPolicyMeanAndSamplesAreBounded) {
 // ------------------------------------------------------------------ no allocation
 
 TEST(SacNoAllocation, UpdateAndActAtConstantBatchSize) {
+  for (int threads : {1, 2}) {
+  SCOPED_TRACE(threads);
   // The CEMRL cheetah shape: obs 20, z 1, action 6, 3 x 300, batch 256, float.
   SacConfig c;
   c.obs_dim = 20;
   c.latent_dim = 1;
   c.action_dim = 6;
+  c.threads = threads;
   Sac<float> agent(c);
   std::mt19937_64 rng(25);
   const SacBatch<float> batch = randomBatch<float>(c, 256, rng);
@@ -522,6 +568,7 @@ TEST(SacNoAllocation, UpdateAndActAtConstantBatchSize) {
     m.setZero();
   }
   EXPECT_GT(g_allocations.load() - mark, 0);
+  }
 }
 
 // ------------------------------------------------------------------ learning

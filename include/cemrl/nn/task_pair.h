@@ -1,0 +1,68 @@
+#pragma once
+
+#include <condition_variable>
+#include <exception>
+#include <mutex>
+#include <thread>
+#include <type_traits>
+#include <utility>
+
+namespace cemrl::nn {
+
+// Runs two independent pieces of work at once: the second on one persistent worker
+// thread, the first on the caller; run() returns when both are done. With threads = 1
+// there is no worker and run() does the two one after the other, so code written as
+// pairs computes the same bits either way (each piece must only write its own state).
+// Why a hand-made pair and not a pool or OpenMP: SAC's two critics are the one split
+// that halves an update on two cores, and a wake-up per piece (~1 ms of work) keeps the
+// worker off the CPU between updates, where a spinning pool would take it from the sim.
+// run() neither allocates nor copies the callables. An exception in either piece is
+// rethrown by run() after both have finished (the worker's first).
+class TaskPair {
+ public:
+  explicit TaskPair(int threads = 1);
+  ~TaskPair();
+  TaskPair(const TaskPair&) = delete;
+  TaskPair& operator=(const TaskPair&) = delete;
+
+  int threads() const { return worker_.joinable() ? 2 : 1; }
+
+  template <typename First, typename Second>
+  void run(First&& first, Second&& second) {
+    using S = std::remove_reference_t<Second>;
+    const bool parallel = worker_.joinable();
+    if (parallel) post(&second, [](void* f) { (*static_cast<S*>(f))(); });
+    std::exception_ptr mine, theirs;
+    try {
+      first();
+    } catch (...) {
+      mine = std::current_exception();
+    }
+    if (parallel) {
+      theirs = wait();
+    } else {
+      try {
+        second();
+      } catch (...) {
+        theirs = std::current_exception();
+      }
+    }
+    if (theirs) std::rethrow_exception(theirs);
+    if (mine) std::rethrow_exception(mine);
+  }
+
+ private:
+  void post(void* work, void (*call)(void*));
+  std::exception_ptr wait();
+  void loop();
+
+  std::mutex mutex_;
+  std::condition_variable wake_, done_;
+  void* work_ = nullptr;
+  void (*call_)(void*) = nullptr;
+  bool pending_ = false, stop_ = false;
+  std::exception_ptr error_;
+  std::thread worker_;  // last: started after the state above exists
+};
+
+}  // namespace cemrl::nn
