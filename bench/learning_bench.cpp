@@ -1,5 +1,6 @@
 // Learning benchmarks of our own network code, one thread (and the SAC update once more
-// with SacConfig::threads = 2, key sac_update_2t): a full SAC update, the CEMRL
+// with SacConfig::threads = 2, key sac_update_2t, and the ELBO steps with encoder and
+// decoder threads = 2, elbo_*_2t): a full SAC update, the CEMRL
 // ELBO training step (PEARL widths and the released widths) and the per-tick latencies
 // (belief over the context window, deterministic policy forward at batch 1).
 // bench/pytorch_baseline.py does the same computations in PyTorch and
@@ -228,7 +229,7 @@ Eigen::MatrixXf benchMask(int t, int batch) {
 }
 
 void benchElbo(const Options& opt, const char* key, int enc_width, int dec_width,
-               int steps_per_round) {
+               int steps_per_round, int threads) {
   constexpr int T = 10, K = 2, D = 1;
   std::mt19937_64 rng(3);
   cemrl::EncoderConfig ec;
@@ -237,12 +238,14 @@ void benchElbo(const Options& opt, const char* key, int enc_width, int dec_width
   ec.num_classes = K;
   ec.latent_dim = D;
   ec.context_length = T;
+  ec.threads = threads;
   cemrl::DecoderConfig dc;
   dc.obs_dim = kObs;
   dc.action_dim = kAction;
   dc.latent_dim = D;
   dc.state_dims = kObs;
   dc.hidden = {dec_width, dec_width};
+  dc.threads = threads;
   cemrl::GmmEncoder<float> encoder(ec, rng);
   cemrl::Decoder<float> decoder(dc, rng);
   cemrl::Elbo<float> elbo(1e-2, 1e-2);  // alpha_KL = beta_KL = 1e-2 (direction tasks)
@@ -356,8 +359,12 @@ int main(int argc, char** argv) {
   if (opt.wanted("sac_update")) benchSac(opt, "sac_update", 1);
   // SacConfig::threads = 2: the critics side by side (the same result as 1 thread).
   if (opt.wanted("sac_update_2t")) benchSac(opt, "sac_update_2t", 2);
-  if (opt.wanted("elbo_200")) benchElbo(opt, "elbo_200", 200, 200, 20);
-  if (opt.wanted("elbo_470")) benchElbo(opt, "elbo_470", 470, 270, 8);
+  if (opt.wanted("elbo_200")) benchElbo(opt, "elbo_200", 200, 200, 20, 1);
+  if (opt.wanted("elbo_470")) benchElbo(opt, "elbo_470", 470, 270, 8, 1);
+  // Encoder and decoder threads = 2: the encoder's two column halves and the decoder's
+  // two MLPs side by side.
+  if (opt.wanted("elbo_200_2t")) benchElbo(opt, "elbo_200_2t", 200, 200, 20, 2);
+  if (opt.wanted("elbo_470_2t")) benchElbo(opt, "elbo_470_2t", 470, 270, 8, 2);
   if (opt.wanted("belief_t10")) benchBelief(opt, "belief_t10", 10);
   if (opt.wanted("belief_t32")) benchBelief(opt, "belief_t32", 32);
   if (opt.wanted("policy_act")) benchPolicy(opt);

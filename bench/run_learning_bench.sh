@@ -8,7 +8,10 @@
 #   scripts/bench_packages.txt (python3-torch, libopenblas0-pthread).
 #   $LEARNING_BENCH_LOGS: folder for the raw logs (default: a new temporary folder).
 #
-# Threads: ours runs on one thread (our gemm is single-threaded, Eigen threads off).
+# Threads: ours runs on one thread (our gemm is single-threaded, Eigen threads off), and
+# the training steps once more with 2 threads (train.threads; *_2t: SAC's critics beside
+# its policy, the encoder's two column halves, the decoder's two MLPs), compared with
+# PyTorch's 2-thread run and with its best run.
 # PyTorch runs three times: 1 torch thread with OpenBLAS held to 1 thread (the like-for-
 # like run), 1 torch thread with OpenBLAS's own 2-thread pool, and 2 torch threads with
 # OMP_WAIT_POLICY=PASSIVE. Only for the PyTorch command, OPENBLAS_CORETYPE and
@@ -52,13 +55,13 @@ torch_env=(env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE
            MALLOC_MMAP_THRESHOLD_=33554432 MALLOC_TRIM_THRESHOLD_=4294967296)
 start=$SECONDS
 
-steps=sac_update,elbo_200,elbo_470
+steps=sac_update,sac_update_2t,elbo_200,elbo_200_2t,elbo_470,elbo_470_2t
 echo "== machine: $(nproc) cores, load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
 echo "== Two passes; a training step's result on each side is the lower of its two pass"
 echo "   medians (the same rule for both sides), so that a burst of other load on this"
 echo "   shared machine during one side's pass weighs less. Latencies: pass 1 only."
 echo
-echo "== pass 1, ours: $bin (1 thread)"
+echo "== pass 1, ours: $bin (1 thread; *_2t: 2 threads)"
 "$bin" "${quick[@]}" | tee "$logs/ours.log"
 
 echo
@@ -119,9 +122,13 @@ for run, name in RUNS:
 # Measured FMA peak of one core of this machine (docs/platform.md) for the ISA ours uses.
 peak = {"AVX-512": 228.0, "AVX2": 114.0}.get(simd, 114.0)
 
-STEPS = [("sac_update", "SAC update (B 256, 3x300)"),
-         ("elbo_200", "ELBO step (enc 3x200, dec 2x200)"),
-         ("elbo_470", "ELBO step (enc 3x470, dec 2x270)")]
+# (our key, label, PyTorch's key, PyTorch run with the same thread count)
+STEPS = [("sac_update", "SAC update (B 256, 3x300)", "sac_update", "t1"),
+         ("sac_update_2t", "SAC update, 2 threads", "sac_update", "t2"),
+         ("elbo_200", "ELBO step (enc 3x200, dec 2x200)", "elbo_200", "t1"),
+         ("elbo_200_2t", "ELBO step 3x200, 2 threads", "elbo_200", "t2"),
+         ("elbo_470", "ELBO step (enc 3x470, dec 2x270)", "elbo_470", "t1"),
+         ("elbo_470_2t", "ELBO step 3x470, 2 threads", "elbo_470", "t2")]
 TICKS = [("belief_t10", "belief tick T=10 (3x200)"), ("belief_t32", "belief tick T=32 (3x200)"),
          ("policy_act", "policy act, batch 1")]
 
@@ -131,18 +138,21 @@ def best_torch(key, index):
     return min(runs) if runs else (float("nan"), "-")
 
 
-header = ("computation", "ours", "PyTorch 1 thr", "ratio", "PyTorch best (run)", "ratio",
+header = ("computation", "ours", "PyTorch same thr", "ratio", "PyTorch best (run)", "ratio",
           "GFLOP/s ours", "% of peak")
 rows = []
-for key, label in STEPS:
+for key, label, tkey, same in STEPS:
+    if key not in results["ours"] or tkey not in results[same]:
+        continue
     ours = results["ours"][key][1]
-    torch1 = results["t1"][key][1]
-    best, run = best_torch(key, 0)
+    torch_same = results[same][tkey][1]
+    best, run = best_torch(tkey, 0)
     gflops = ours[3] / (ours[0] * 1e6)
-    rows.append((label + " [ms]", f"{ours[0]:.2f}", f"{torch1[0]:.2f}",
-                 f"{torch1[0] / ours[0]:.2f}",
+    cores = 2 if same == "t2" else 1
+    rows.append((label + " [ms]", f"{ours[0]:.2f}", f"{torch_same[0]:.2f} ({LABELS[same]})",
+                 f"{torch_same[0] / ours[0]:.2f}",
                  f"{best:.2f} ({LABELS[run]})", f"{best / ours[0]:.2f}", f"{gflops:.1f}",
-                 f"{100 * gflops / peak:.0f} %"))
+                 f"{100 * gflops / (peak * cores):.0f} %"))
 for key, label in TICKS:
     for index, stat in ((0, "p50"), (1, "p99")):
         ours = results["ours"][key][1][index]
@@ -164,32 +174,37 @@ print("-+-".join("-" * w for w in widths))
 for row in rows:
     show(row)
 print(f"\nWall-clock medians; ratio = PyTorch / ours (> 1: ours faster). GFLOP/s from the "
-      f"analytic matrix-product FLOPs printed above; % of one core's measured {simd} FMA peak "
-      f"({peak:.0f} GFLOP/s; both cores: 449). Latency p99s include preemption by other "
+      f"analytic matrix-product FLOPs printed above; % of the measured {simd} FMA peak of the cores used "
+      f"({peak:.0f} GFLOP/s per core; both cores: 449). Latency p99s include preemption by other "
       f"processes whenever the load average (printed above) exceeds the core count.")
 
 print("\nProcess CPU time per training step [ms] (all threads; less sensitive to other load),"
       "\nwith GFLOP/s per CPU second for ours and PyTorch 1 thr:")
-for key, label in STEPS:
+for key, label, tkey, same in STEPS:
+    if key not in results["ours"]:
+        continue
     ours_cpu = results["ours"][key][1][2]
     flops = results["ours"][key][1][3]
     cells = [f"ours {ours_cpu:.2f} ({flops / (ours_cpu * 1e6):.0f} GFLOP/s)"]
     for r in ("t1", "t1b", "t2"):
-        if key in results[r]:
-            cpu = results[r][key][1][2]
+        if tkey in results[r]:
+            cpu = results[r][tkey][1][2]
             extra = f" ({flops / (cpu * 1e6):.0f} GFLOP/s)" if r == "t1" else ""
             cells.append(f"PyTorch {LABELS[r]} {cpu:.2f}{extra}")
     print(f"  {label:<34} " + ", ".join(cells))
     print(f"  {'':<34} CPU-time ratio PyTorch 1 thr / ours: "
-          f"{results['t1'][key][1][2] / ours_cpu:.2f}")
+          f"{results['t1'][tkey][1][2] / ours_cpu:.2f}")
 
 print("\nTargets:")
-for key, label in STEPS:
-    ratio = results["t1"][key][1][0] / results["ours"][key][1][0]
-    best, run = best_torch(key, 0)
-    print(f"  {label}: ours >= 2x faster than PyTorch: 1 thr {ratio:.2f}x, best run "
-          f"{best / results['ours'][key][1][0]:.2f}x -> "
-          f"{'met' if min(ratio, best / results['ours'][key][1][0]) >= 2.0 else 'NOT met'}")
+for key, label, tkey, same in STEPS:
+    if key not in results["ours"]:
+        continue
+    ours = results["ours"][key][1][0]
+    ratio = results[same][tkey][1][0] / ours
+    best, run = best_torch(tkey, 0)
+    print(f"  {label}: ours >= 2x faster than PyTorch: same threads ({LABELS[same]}) "
+          f"{ratio:.2f}x, best run {best / ours:.2f}x -> "
+          f"{'met' if min(ratio, best / ours) >= 2.0 else 'NOT met'}")
 for key, limit in (("belief_t10", 100.0), ("belief_t32", 100.0), ("policy_act", 30.0)):
     p99 = results["ours"][key][1][1]
     print(f"  {key} p99 {p99:.1f} us <= {limit:.0f} us: {'met' if p99 <= limit else 'NOT met'}")

@@ -54,11 +54,11 @@ sac:
   lr: 3.0e-4
   gamma: 0.99
   tau: 5.0e-3
-  threads: 2                  # update threads, 1 or 2: the same result, 2 is 1.9x faster
   # target_entropy: -8         # default: -action dimension
 train:
   epochs: 100
   seed: 0
+  threads: 2                  # SAC and ELBO updates: 1 or 2 threads, the same result
   buffer_capacity: 1000000
   collect_episodes: 20        # per epoch, each on a random training task
   sac_steps: 2000             # per epoch

@@ -29,15 +29,15 @@ int run(int argc, char** argv) {
                  "replay buffer), model.ckpt, progress.csv")->required();
   app.add_flag("--resume", resume, "continue from the checkpoint in --out");
   app.add_option("--epochs", epochs, "override train.epochs (total, counting resumed epochs)");
-  app.add_option("--threads", threads, "SAC update threads, 1 or 2 (override sac.threads; "
-                 "the result is the same, 2 is faster on two free cores)")
+  app.add_option("--threads", threads, "threads of the SAC and ELBO updates, 1 or 2 "
+                 "(override train.threads; the same result, 2 is faster on two free cores)")
       ->check(CLI::Range(1, 2));
   CLI11_PARSE(app, argc, argv);
 
   try {
     cemrl::CemrlConfig config = cemrl::CemrlConfig::fromFile(config_path);
     if (epochs >= 0) config.train.epochs = epochs;
-    if (threads > 0) config.sac.threads = threads;  // not in config.yaml: resume still matches
+    if (threads > 0) config.setThreads(threads);  // not in config.yaml: resume still matches
     if (!resume && std::filesystem::exists(out_dir + "/checkpoint.ckpt")) {
       std::fprintf(stderr, "%s already holds a run: pass --resume to continue it, or choose "
                    "another --out\n", out_dir.c_str());

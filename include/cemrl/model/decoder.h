@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "cemrl/nn/mlp.h"
+#include "cemrl/nn/task_pair.h"
 
 namespace cemrl {
 
@@ -13,6 +14,7 @@ struct DecoderConfig {
   int latent_dim = 1;
   int state_dims = 20;  // leading (normalised) next-observation dims to predict
   std::vector<int> hidden = {200, 200};
+  int threads = 1;  // 2: the two MLPs side by side (the same result)
 };
 
 // The MDP decoder (cemrl.md section 3): two independent MLPs on [s, a, z], one for the
@@ -36,10 +38,13 @@ class Decoder {
   const Mat& rewardPrediction() const { return reward_net_.output(); }
   nn::ParamList<Scalar> params();
   const DecoderConfig& config() const { return config_; }
+  void setThreads(int threads);  // 1 or 2
+  int threads() const { return pair_.threads(); }
 
  private:
   DecoderConfig config_;
   nn::Mlp<Scalar> state_net_, reward_net_;
+  nn::TaskPair pair_;
   Mat input_, d_z_;
 };
 

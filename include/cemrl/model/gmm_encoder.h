@@ -9,6 +9,7 @@
 #include "cemrl/nn/softmax.h"
 #include "cemrl/nn/softplus.h"
 #include "cemrl/nn/softplus_variance.h"
+#include "cemrl/nn/task_pair.h"
 
 namespace cemrl {
 
@@ -21,6 +22,8 @@ struct EncoderConfig {
   bool learned_prior = false;            // false: p(z|k) = N(k, prior_std^2)
   double prior_std = 0.5;
   double variance_floor = 1e-7;
+  // Threads of a large forward/backward (training, relabelling): 1 or 2, the same result.
+  int threads = 1;
 };
 
 // The Gaussian-mixture task encoder (cemrl.md section 2). Every context transition n
@@ -33,10 +36,18 @@ struct EncoderConfig {
 // Batches: contexts are input_dim x (T*B) with column b*T + n = entry n of window b, the
 // mask T x B is 1 for real entries. Outputs: classProbs K x B, means and variances
 // (K*D) x B with row k*D + d.
+//
+// From kSplitColumns context columns on (training batches, relabelling; never a tick's
+// window) the shared MLP runs as two halves of the columns, the second on a replica of
+// the MLP (weights copied in at each forward), and the two halves' weight gradients are
+// added. The halves run side by side with threads = 2 and one after the other with 1:
+// the same bits either way, so the thread count changes only the speed.
 template <typename Scalar>
 class GmmEncoder {
  public:
   using Mat = nn::Matrix<Scalar>;
+
+  static constexpr Eigen::Index kSplitColumns = 512;
 
   GmmEncoder(const EncoderConfig& config, std::mt19937_64& rng);
 
@@ -64,6 +75,8 @@ class GmmEncoder {
   // Network parameters (the shared MLP), then the learned prior's if any.
   nn::ParamList<Scalar> params();
   const EncoderConfig& config() const { return config_; }
+  void setThreads(int threads);  // 1 or 2; the result does not depend on it
+  int threads() const { return pair_.threads(); }
 
  private:
   void computePrior();
@@ -71,6 +84,10 @@ class GmmEncoder {
   EncoderConfig config_;
   int K_, D_, T_;
   nn::Mlp<Scalar> mlp_;
+  nn::Mlp<Scalar> replica_;  // the second half of a split forward
+  nn::TaskPair pair_;
+  Eigen::Index split_ = 0;  // first column of the replica's half; 0: not split
+  Mat out_;                 // both halves' outputs side by side
   nn::Softmax<Scalar> softmax_;
   nn::SoftplusVariance<Scalar> variance_head_;
   nn::GaussianFusion<Scalar> fusion_;

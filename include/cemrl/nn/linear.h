@@ -42,6 +42,8 @@ class Linear {
   const Vec& bias() const { return bias_; }
   const Mat& weightGrad() const { return weight_grad_; }
   const Vec& biasGrad() const { return bias_grad_; }
+  Mat& weightGrad() { return weight_grad_; }
+  Vec& biasGrad() { return bias_grad_; }
   const Mat& output() const { return y_; }
   const Mat& inputGrad() const { return dx_; }
 

@@ -18,12 +18,18 @@ namespace cemrl::nn {
 // worker off the CPU between updates, where a spinning pool would take it from the sim.
 // run() neither allocates nor copies the callables. An exception in either piece is
 // rethrown by run() after both have finished (the worker's first).
+// A copy has the same thread count and a worker of its own (a worker is never shared).
 class TaskPair {
  public:
   explicit TaskPair(int threads = 1);
   ~TaskPair();
-  TaskPair(const TaskPair&) = delete;
-  TaskPair& operator=(const TaskPair&) = delete;
+  TaskPair(const TaskPair& other) : TaskPair(other.threads()) {}
+  TaskPair& operator=(const TaskPair& other) {
+    if (this != &other) reset(other.threads());
+    return *this;
+  }
+  // 1 or 2 threads from now on (not while run() is in progress).
+  void reset(int threads);
 
   int threads() const { return worker_.joinable() ? 2 : 1; }
 
@@ -52,6 +58,7 @@ class TaskPair {
   }
 
  private:
+  void stopWorker();
   void post(void* work, void (*call)(void*));
   std::exception_ptr wait();
   void loop();

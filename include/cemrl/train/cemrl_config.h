@@ -29,6 +29,8 @@ ContextMode contextModeFromString(const std::string& name);
 struct TrainLoopConfig {
   int epochs = 100;
   uint64_t seed = 0;            // every random source of a run derives from it
+  // Threads of the SAC and ELBO updates, 1 or 2: the same result, 2 faster on two cores.
+  int threads = 1;
   int buffer_capacity = 1000000;
   int collect_episodes = 20;    // per epoch, each on a random training task
   int collect_steps = 0;        // steps per collection episode; 0: the env's episode length
@@ -74,6 +76,11 @@ struct CemrlConfig {
   static CemrlConfig fromYaml(const YAML::Node& root);
   static CemrlConfig fromFile(const std::string& path);
   static CemrlConfig fromText(const std::string& yaml);
+
+  // train.threads and the copies the SAC and encoder configs take of it.
+  void setThreads(int threads) {
+    train.threads = sac.threads = encoder.threads = decoder.threads = threads;
+  }
 };
 
 }  // namespace cemrl

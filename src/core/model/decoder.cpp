@@ -22,6 +22,14 @@ Decoder<Scalar>::Decoder(const DecoderConfig& config, std::mt19937_64& rng)
   if (config.state_dims < 1 || config.state_dims > config.obs_dim) {
     throw std::invalid_argument("Decoder: state_dims must be in [1, obs_dim]");
   }
+  setThreads(config.threads);
+}
+
+template <typename Scalar>
+void Decoder<Scalar>::setThreads(int threads) {
+  if (threads != 1 && threads != 2) throw std::invalid_argument("Decoder: threads must be 1 or 2");
+  pair_.reset(threads);
+  config_.threads = threads;
 }
 
 template <typename Scalar>
@@ -39,16 +47,17 @@ void Decoder<Scalar>::forward(const nn::ConstRef<Scalar>& s, const nn::ConstRef<
   input_.topRows(O) = s;
   input_.middleRows(O, A) = a;
   input_.bottomRows(D) = z;
-  state_net_.forward(input_);
-  reward_net_.forward(input_);
+  pair_.run([&] { state_net_.forward(input_); }, [&] { reward_net_.forward(input_); });
 }
 
 template <typename Scalar>
 const typename Decoder<Scalar>::Mat& Decoder<Scalar>::backward(
     const nn::ConstRef<Scalar>& d_state, const nn::ConstRef<Scalar>& d_reward) {
   const int D = config_.latent_dim;
-  d_z_ = state_net_.backward(d_state).bottomRows(D);
-  d_z_ += reward_net_.backward(d_reward).bottomRows(D);
+  pair_.run([&] { state_net_.backward(d_state); }, [&] { reward_net_.backward(d_reward); });
+  // Mlp::backward's input gradient is the first layer's.
+  d_z_ = state_net_.layers().front().inputGrad().bottomRows(D);
+  d_z_ += reward_net_.layers().front().inputGrad().bottomRows(D);
   return d_z_;
 }
 

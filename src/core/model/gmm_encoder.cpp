@@ -22,9 +22,11 @@ GmmEncoder<Scalar>::GmmEncoder(const EncoderConfig& config, std::mt19937_64& rng
       D_(config.latent_dim),
       T_(config.context_length),
       mlp_(encoderWidths(config), rng),
+      replica_(mlp_),
       variance_head_(Scalar(config.variance_floor)),
       fusion_(config.context_length),
       prior_layer_(config.num_classes, 2 * config.latent_dim) {
+  setThreads(config.threads);
   if (K_ < 1 || D_ < 1 || T_ < 1 || config.input_dim < 1 || !(config.prior_std > 0)) {
     throw std::invalid_argument("GmmEncoder: classes, latent dim, context length and input "
                                 "dim must be >= 1 and prior_std > 0");
@@ -42,6 +44,14 @@ GmmEncoder<Scalar>::GmmEncoder(const EncoderConfig& config, std::mt19937_64& rng
   }
   prior_layer_.bias().setZero();
   computePrior();
+}
+
+template <typename Scalar>
+void GmmEncoder<Scalar>::setThreads(int threads) {
+  if (threads != 1 && threads != 2)
+    throw std::invalid_argument("GmmEncoder: threads must be 1 or 2");
+  pair_.reset(threads);
+  config_.threads = threads;
 }
 
 template <typename Scalar>
@@ -76,7 +86,20 @@ void GmmEncoder<Scalar>::forward(const nn::ConstRef<Scalar>& contexts,
   mask_ = mask;
   count_ = mask.colwise().sum();
 
-  const Mat& out = mlp_.forward(contexts);
+  const Eigen::Index columns = contexts.cols();
+  split_ = columns >= kSplitColumns ? columns / 2 : 0;
+  if (split_ > 0) {
+    for (std::size_t i = 0; i < mlp_.layers().size(); ++i) {
+      replica_.layers()[i].weight() = mlp_.layers()[i].weight();
+      replica_.layers()[i].bias() = mlp_.layers()[i].bias();
+    }
+    pair_.run([&] { mlp_.forward(contexts.leftCols(split_)); },
+               [&] { replica_.forward(contexts.rightCols(columns - split_)); });
+    out_.resize(mlp_.outFeatures(), columns);
+    out_.leftCols(split_) = mlp_.output();
+    out_.rightCols(columns - split_) = replica_.output();
+  }
+  const Mat& out = split_ > 0 ? out_ : mlp_.forward(contexts);
   const Mat& p = softmax_.forward(out.topRows(K_));
   const Mat& v = variance_head_.forward(out.bottomRows(KD));
 
@@ -141,7 +164,20 @@ void GmmEncoder<Scalar>::backward(const nn::ConstRef<Scalar>& d_class_probs,
   }
   d_out_.topRows(K_) = softmax_.backward(d_p_);
   d_out_.bottomRows(KD) = variance_head_.backward(d_factor_vars_);
-  mlp_.backward(d_out_, false);
+  if (split_ == 0) {
+    mlp_.backward(d_out_, false);
+    return;
+  }
+  const Eigen::Index columns = d_out_.cols();
+  pair_.run([&] { mlp_.backward(d_out_.leftCols(split_), false); },
+             [&] {
+               replica_.zeroGrad();
+               replica_.backward(d_out_.rightCols(columns - split_), false);
+             });
+  for (std::size_t i = 0; i < mlp_.layers().size(); ++i) {
+    mlp_.layers()[i].weightGrad() += replica_.layers()[i].weightGrad();
+    mlp_.layers()[i].biasGrad() += replica_.layers()[i].biasGrad();
+  }
 }
 
 template <typename Scalar>

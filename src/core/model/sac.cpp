@@ -91,9 +91,9 @@ Sac<Scalar>::Sac(const SacConfig& config, std::mt19937_64&& init_rng)
 
 template <typename Scalar>
 void Sac<Scalar>::setThreads(int threads) {
-  if (threads == pair_->threads()) return;
   if (threads != 1 && threads != 2) throw std::invalid_argument("Sac: threads must be 1 or 2");
-  pair_ = std::make_unique<nn::TaskPair>(threads);
+  pair_->reset(threads);
+  config_.threads = threads;
 }
 
 template <typename Scalar>

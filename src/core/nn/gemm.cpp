@@ -1,5 +1,8 @@
 #include "cemrl/nn/gemm.h"
 
+#include <type_traits>
+
+#include "cemrl/nn/sgemm_avx512.h"
 #include "cemrl/nn/shape_check.h"
 
 namespace cemrl::nn {
@@ -66,6 +69,13 @@ void gemm(Matrix<Scalar>& c, const ConstRef<Scalar>& a, bool transpose_a,
     return;
   }
   if (!accumulate) c.setZero();
+  if constexpr (std::is_same_v<Scalar, float>) {
+    if (haveSgemmAvx512()) {
+      sgemmAvx512(m, n, k, a.data(), a.outerStride(), transpose_a, b.data(), b.outerStride(),
+                  transpose_b, c.data(), c.outerStride());
+      return;
+    }
+  }
   // A transposed column-major matrix is the same memory read as row-major.
   constexpr int kCol = Eigen::ColMajor, kRow = Eigen::RowMajor;
   if (!transpose_a && !transpose_b) kernel<Scalar, kCol, kCol>(c, a, b, k);

@@ -5,14 +5,20 @@
 
 namespace cemrl::nn {
 
-TaskPair::TaskPair(int threads) {
+TaskPair::TaskPair(int threads) { reset(threads); }
+
+TaskPair::~TaskPair() { stopWorker(); }
+
+void TaskPair::reset(int threads) {
   if (threads != 1 && threads != 2)
     throw std::invalid_argument("TaskPair: threads must be 1 or 2, not " +
                                 std::to_string(threads));
+  if (threads == this->threads()) return;
+  stopWorker();
   if (threads == 2) worker_ = std::thread([this] { loop(); });
 }
 
-TaskPair::~TaskPair() {
+void TaskPair::stopWorker() {
   if (!worker_.joinable()) return;
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -20,6 +26,7 @@ TaskPair::~TaskPair() {
   }
   wake_.notify_one();
   worker_.join();
+  stop_ = false;
 }
 
 void TaskPair::post(void* work, void (*call)(void*)) {

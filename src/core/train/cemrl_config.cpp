@@ -115,14 +115,12 @@ CemrlConfig CemrlConfig::fromYaml(const YAML::Node& root) {
     c.sac.target_entropy = sac.get("target_entropy", 0.0);
   }
   c.sac.initial_log_alpha = sac.get("initial_log_alpha", c.sac.initial_log_alpha);
-  c.sac.threads = sac.get("threads", c.sac.threads);
   sac.finish();
   c.sac.obs_dim = obs;
   c.sac.action_dim = act;
   c.sac.latent_dim = c.encoder.latent_dim;
   require(c.sac.gamma > 0 && c.sac.gamma <= 1 && c.sac.tau > 0 && c.sac.tau <= 1,
           "sac: gamma and tau must be in (0, 1]");
-  require(c.sac.threads == 1 || c.sac.threads == 2, "sac: threads must be 1 or 2");
 
   ConfigReader tr(top.child("train"), "train");
   auto& t = c.train;
@@ -137,7 +135,9 @@ CemrlConfig CemrlConfig::fromYaml(const YAML::Node& root) {
   t.snapshot_buffer = tr.get("snapshot_buffer", t.snapshot_buffer);
   t.context_mode = contextModeFromString(tr.get("context_mode", toString(t.context_mode)));
   t.pearl_episodes_per_task = tr.get("pearl_episodes_per_task", t.pearl_episodes_per_task);
+  t.threads = tr.get("threads", t.threads);
   tr.finish();
+  require(t.threads == 1 || t.threads == 2, "train.threads must be 1 or 2");
   require(t.epochs >= 0 && t.buffer_capacity >= 1 && t.buffer_capacity <= kMaxBufferCapacity &&
               t.collect_episodes >= 0 && t.collect_steps >= 0 && t.sac_steps >= 0 &&
               t.sac_batch_size >= 1 && t.sac_batch_size <= kMaxBatch && t.checkpoint_every >= 1,
@@ -145,6 +145,7 @@ CemrlConfig CemrlConfig::fromYaml(const YAML::Node& root) {
   require(t.pearl_episodes_per_task >= 1 && t.pearl_episodes_per_task <= kMaxContext,
           "train.pearl_episodes_per_task must be in [1, " + std::to_string(kMaxContext) + "]");
   c.sac.seed = t.seed;
+  c.setThreads(t.threads);
 
   ConfigReader ev(top.child("eval"), "eval");
   auto& e = c.eval;

@@ -389,7 +389,9 @@ void CemrlTrainer::resume() {
   }
 
   // All read: commit. The threads are this run's choice (they change no result).
-  model->sac().setThreads(config_.sac.threads);
+  model->sac().setThreads(config_.train.threads);
+  model->encoder().setThreads(config_.train.threads);
+  model->decoder().setThreads(config_.train.threads);
   model_ = std::move(model);
   buffer_ = std::move(buffer);
   reconstruction_ = std::move(reconstruction);

@@ -2,6 +2,10 @@
 // gives its own factor, empty window gives the prior) and gradient checks.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <memory>
+#include <vector>
+
 #include "cemrl/model/gmm_encoder.h"
 #include "cemrl/nn/gradient_check.h"
 #include "cemrl/nn/random.h"
@@ -132,13 +136,15 @@ struct OutputLoss {
   }
 };
 
-void checkGradients() {
+void checkGradients(int B, int threads) {
   std::mt19937_64 rng(4);
-  GmmEncoder<double> enc(smallConfig(), rng);
-  Windows w = randomWindows(3, rng);
+  EncoderConfig config = smallConfig();
+  config.threads = threads;
+  GmmEncoder<double> enc(config, rng);
+  Windows w = randomWindows(B, rng);
   Mat mask = w.mask;
   mask.col(2).setZero();  // an empty window must not contribute
-  OutputLoss loss{Mat(3, 3), Mat(6, 3), Mat(6, 3)};
+  OutputLoss loss{Mat(3, B), Mat(6, B), Mat(6, B)};
   nn::fillNormal(loss.wq, rng);
   nn::fillNormal(loss.wm, rng);
   nn::fillNormal(loss.wv, rng);
@@ -161,7 +167,62 @@ void checkGradients() {
   }
 }
 
-TEST(GmmEncoder, GradientCheck) { checkGradients(); }
+TEST(GmmEncoder, GradientCheck) { checkGradients(3, 1); }
+
+// From kSplitColumns columns on, the MLP runs as two halves (the second on a replica).
+TEST(GmmEncoder, GradientCheckOfTheSplitForward) {
+  static_assert(130 * 4 >= GmmEncoder<double>::kSplitColumns);
+  checkGradients(130, 1);
+  checkGradients(130, 2);
+}
+
+// The split gives the bits of one thread with two, and what the two halves of the
+// windows give through the unsplit path (outputs, and the sum of their gradients).
+TEST(GmmEncoder, SplitForwardIsThreadIndependentAndMatchesItsHalves) {
+  std::mt19937_64 data_rng(9);
+  const int B = 160;  // 640 columns, split at window 80
+  Windows w = randomWindows(B, data_rng);
+  nn::Matrix<float> contexts = w.contexts.cast<float>(), mask = w.mask.cast<float>();
+  nn::Matrix<float> dq(3, B), dm(6, B), dv(6, B);
+  nn::fillNormal(dq, data_rng);
+  nn::fillNormal(dm, data_rng);
+  nn::fillNormal(dv, data_rng);
+  auto run = [&](int threads, int first, int count) {
+    EncoderConfig config = smallConfig();
+    config.threads = threads;
+    std::mt19937_64 rng(10);
+    auto enc = std::make_unique<GmmEncoder<float>>(config, rng);
+    enc->zeroGrad();
+    enc->forward(contexts.middleCols(first * 4, count * 4), mask.middleCols(first, count));
+    enc->backward(dq.middleCols(first, count), dm.middleCols(first, count),
+                  dv.middleCols(first, count));
+    return enc;
+  };
+  auto grads = [](GmmEncoder<float>& e) {
+    std::vector<float> g;
+    for (const auto& p : e.params()) g.insert(g.end(), p.grad, p.grad + p.size());
+    return g;
+  };
+  const auto one = run(1, 0, B), two = run(2, 0, B);
+  EXPECT_EQ(two->threads(), 2);
+  EXPECT_EQ(one->means(), two->means());
+  EXPECT_EQ(one->variances(), two->variances());
+  EXPECT_EQ(one->classProbs(), two->classProbs());
+  EXPECT_EQ(grads(*one), grads(*two));
+
+  const auto left = run(1, 0, B / 2), right = run(1, B / 2, B / 2);
+  EXPECT_TRUE(one->means().leftCols(B / 2).isApprox(left->means(), 1e-6f));
+  EXPECT_TRUE(one->means().rightCols(B / 2).isApprox(right->means(), 1e-6f));
+  EXPECT_TRUE(one->classProbs().rightCols(B / 2).isApprox(right->classProbs(), 1e-6f));
+  const std::vector<float> g = grads(*one), gl = grads(*left), gr = grads(*right);
+  ASSERT_EQ(g.size(), gl.size());
+  double err = 0, norm = 0;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    err += std::pow(g[i] - (gl[i] + gr[i]), 2);
+    norm += std::pow(g[i], 2);
+  }
+  EXPECT_LT(std::sqrt(err / norm), 1e-5);
+}
 
 TEST(GmmEncoder, RejectsWrongShapes) {
   std::mt19937_64 rng(5);

@@ -56,6 +56,31 @@ TEST(Gemm, MatchesEigenLargeFloat) {
   checkAgainstEigen<float>(513, 300, 700, 1e-5);  // more than one block in every direction
 }
 
+// The AVX-512 float kernel (when built): tiles of 32 x 12, blocks of 256 deep, 128 rows,
+// 2040 columns; every edge below is off a multiple, and each side of every block limit.
+TEST(Gemm, FloatKernelEdgesMatchEigen) {
+  for (Index m : {2, 15, 16, 17, 31, 32, 33, 127, 129})
+    for (Index n : {2, 11, 12, 13, 25})
+      for (Index k : {1, 7, 255, 257}) checkAgainstEigen<float>(m, n, k, 1e-5);
+  checkAgainstEigen<float>(40, 2053, 30, 1e-5);  // past one B block of columns
+}
+
+TEST(Gemm, FloatBlocksWithOuterStrideAndAccumulate) {
+  std::mt19937_64 rng(2);
+  const Matrix<float> big = randn<float>(70, 300, rng);
+  const Matrix<float> wide = randn<float>(80, 90, rng);
+  for (bool ta : {false, true}) {
+    // op(A) 45 x 60 and B 60 x 250, both blocks of bigger matrices (outer strides 80, 70).
+    const auto a = ta ? wide.block(2, 3, 60, 45) : wide.block(2, 3, 45, 60);
+    Matrix<float> c = randn<float>(45, 250, rng);
+    const Matrix<float> before = c;
+    gemm<float>(c, a, ta, big.block(5, 10, 60, 250), false, true);
+    const Matrix<float> opa = ta ? Matrix<float>(a.transpose()) : Matrix<float>(a);
+    const Matrix<float> expected = before + opa * big.block(5, 10, 60, 250);
+    EXPECT_LT((c - expected).cwiseAbs().maxCoeff(), 1e-4) << "ta " << ta;
+  }
+}
+
 TEST(Gemm, BlocksWithOuterStride) {
   std::mt19937_64 rng(1);
   const Matrix<double> big = randn<double>(60, 80, rng);

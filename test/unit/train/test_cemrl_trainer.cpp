@@ -73,22 +73,28 @@ TEST(CemrlTrainer, SameSeedSameWeights) {
 // sac.threads changes the speed only: a run with 2 gives the weights of a run with 1,
 // and a run may resume with other threads (the override is not part of the config).
 TEST(CemrlTrainer, UpdateThreadsChangeNoResult) {
-  CemrlConfig config = CemrlConfig::fromText(kTinyConfig);
-  EXPECT_EQ(config.sac.threads, 1);
+  // Reconstruction batches of 160 windows x T 4: past the encoder's split threshold.
+  std::string text = kTinyConfig;
+  const std::string small_batch = "batch_size: 32, max_steps";
+  text.replace(text.find(small_batch), small_batch.size(), "batch_size: 160, max_steps");
+  CemrlConfig config = CemrlConfig::fromText(text);
+  EXPECT_EQ(config.train.threads, 1);
   const std::string one_dir = freshDir("threads1");
   CemrlTrainer one(config, one_dir);
   one.run();
-  config.sac.threads = 2;
+  config.setThreads(2);
   CemrlTrainer two(config, freshDir("threads2"));
   two.run();
   EXPECT_EQ(two.model().sac().threads(), 2);
+  EXPECT_EQ(two.model().encoder().threads(), 2);
   EXPECT_EQ(allWeights(one.model()), allWeights(two.model()));
 
   config.train.epochs = 3;
   CemrlTrainer resumed(config, one_dir);
   resumed.resume();
   EXPECT_EQ(resumed.model().sac().threads(), 2);
-  config.sac.threads = 1;
+  EXPECT_EQ(resumed.model().encoder().threads(), 2);
+  config.setThreads(1);
   CemrlTrainer straight(config, freshDir("threads3"));
   straight.run();
   resumed.run();
@@ -215,7 +221,9 @@ TEST(CemrlConfig, ShippedConfigsLoad) {
                            "cheetah_non_stationary_dir", "cheetah_stationary_dir"}) {
     const CemrlConfig c = CemrlConfig::fromFile(packageDir() + "/config/" + name + ".yaml");
     EXPECT_EQ(c.encoder.context_length, 10) << name;
+    EXPECT_EQ(c.train.threads, 2) << name;
     EXPECT_EQ(c.sac.threads, 2) << name;
+    EXPECT_EQ(c.encoder.threads, 2) << name;
     EXPECT_EQ(c.encoder.num_classes,
               c.env.tasks.family == TaskFamily::GoalDirection ? 2 : 1) << name;
   }
@@ -226,8 +234,9 @@ TEST(CemrlConfig, RejectsUnknownSectionsAndKeys) {
                std::invalid_argument);
   EXPECT_THROW(CemrlConfig::fromText("encoder: {hiden: [3]}\n"), std::invalid_argument);
   EXPECT_THROW(CemrlConfig::fromText("sac: {gamma: 2}\n"), std::invalid_argument);
-  EXPECT_THROW(CemrlConfig::fromText("sac: {threads: 3}\n"), std::invalid_argument);
-  EXPECT_EQ(CemrlConfig::fromText("sac: {threads: 2}\n").sac.threads, 2);
+  EXPECT_THROW(CemrlConfig::fromText("train: {threads: 3}\n"), std::invalid_argument);
+  EXPECT_THROW(CemrlConfig::fromText("sac: {threads: 2}\n"), std::invalid_argument);
+  EXPECT_EQ(CemrlConfig::fromText("train: {threads: 2}\n").encoder.threads, 2);
   const CemrlConfig c = CemrlConfig::fromText("env: {tasks: {family: goal_direction}}\n"
                                                "encoder: {num_classes: 2}\n");
   EXPECT_EQ(c.encoder.input_dim, 47);
