@@ -68,14 +68,14 @@ void gemm(Matrix<Scalar>& c, const ConstRef<Scalar>& a, bool transpose_a,
     else eigenProduct(c, a.transpose(), b.transpose(), accumulate);
     return;
   }
-  if (!accumulate) c.setZero();
   if constexpr (std::is_same_v<Scalar, float>) {
     if (haveSgemmAvx512()) {
       sgemmAvx512(m, n, k, a.data(), a.outerStride(), transpose_a, b.data(), b.outerStride(),
-                  transpose_b, c.data(), c.outerStride());
+                  transpose_b, c.data(), c.outerStride(), accumulate);
       return;
     }
   }
+  if (!accumulate) c.setZero();
   // A transposed column-major matrix is the same memory read as row-major.
   constexpr int kCol = Eigen::ColMajor, kRow = Eigen::RowMajor;
   if (!transpose_a && !transpose_b) kernel<Scalar, kCol, kCol>(c, a, b, k);

@@ -27,61 +27,62 @@ float* scratch(int which, Index size) {
   return v.data();
 }
 
-// op(A)(i0 .. i0+mc, p0 .. p0+kc) into panels of kMr rows, each kc x kMr (row index
-// fastest), rows past mc zero.
-void packA(const float* a, Index lda, bool transpose, Index i0, Index mc, Index p0, Index kc,
-           float* dst) {
-  for (Index r0 = 0; r0 < mc; r0 += kMr) {
-    const Index rows = std::min(kMr, mc - r0);
-    float* panel = dst + r0 * kc;
-    if (!transpose) {
-      for (Index p = 0; p < kc; ++p) {
-        const float* src = a + (i0 + r0) + (p0 + p) * lda;
-        float* out = panel + p * kMr;
-        std::copy(src, src + rows, out);
-        std::fill(out + rows, out + kMr, 0.0f);
-      }
-    } else {
-      if (rows < kMr) std::fill(panel, panel + kc * kMr, 0.0f);
-      for (Index r = 0; r < rows; ++r) {
-        const float* src = a + p0 + (i0 + r0 + r) * lda;
-        for (Index p = 0; p < kc; ++p) panel[p * kMr + r] = src[p];
-      }
-    }
-  }
-}
-
-// op(B)(p0 .. p0+kc, j0 .. j0+nc) into panels of kNr columns, each kc x kNr (column
-// index fastest), columns past nc zero.
-void packB(const float* b, Index ldb, bool transpose, Index p0, Index kc, Index j0, Index nc,
-           float* dst) {
-  for (Index c0 = 0; c0 < nc; c0 += kNr) {
-    const Index cols = std::min(kNr, nc - c0);
-    float* panel = dst + c0 * kc;
-    if (!transpose) {
-      if (cols < kNr) std::fill(panel, panel + kc * kNr, 0.0f);
-      for (Index c = 0; c < cols; ++c) {
-        const float* src = b + p0 + (j0 + c0 + c) * ldb;
-        for (Index p = 0; p < kc; ++p) panel[p * kNr + c] = src[p];
-      }
-    } else {
-      for (Index p = 0; p < kc; ++p) {
-        const float* src = b + (j0 + c0) + (p0 + p) * ldb;
-        float* out = panel + p * kNr;
-        std::copy(src, src + cols, out);
-        std::fill(out + cols, out + kNr, 0.0f);
-      }
-    }
-  }
-}
-
 __mmask16 rowMask(Index rows) {
   return rows >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << rows) - 1u);
 }
 
-// C tile (rows x cols valid) += packed A panel (kc x kMr) * packed B panel (kc x kNr).
+// Packs `count` lanes (rows of op(A) or columns of op(B)) x kc depth into panels of W
+// lanes, each kc x W with the lane index fastest, lanes past `count` zero. Element (lane
+// i, depth p) is at base[i + p * ld] when lanes_contiguous, else at base[p + i * ld].
+template <Index W>
+void packPanels(const float* base, Index ld, bool lanes_contiguous, Index count, Index kc,
+                float* dst) {
+  constexpr Index kVectors = (W + 15) / 16;
+  for (Index l0 = 0; l0 < count; l0 += W) {
+    const Index lanes = std::min(W, count - l0);
+    float* panel = dst + l0 * kc;
+    if (lanes_contiguous) {
+      // Masked vector copies: no call per panel row, the padding zeroed by the mask.
+      __mmask16 in[kVectors], out[kVectors];
+      for (Index v = 0; v < kVectors; ++v) {
+        in[v] = rowMask(std::max<Index>(lanes - 16 * v, 0));
+        out[v] = rowMask(W - 16 * v);
+      }
+      for (Index p = 0; p < kc; ++p) {
+        const float* src = base + l0 + p * ld;
+        for (Index v = 0; v < kVectors; ++v) {
+          _mm512_mask_storeu_ps(panel + p * W + 16 * v, out[v],
+                                _mm512_maskz_loadu_ps(in[v], src + 16 * v));
+        }
+      }
+    } else {
+      if (lanes < W) std::fill(panel, panel + kc * W, 0.0f);
+      for (Index i = 0; i < lanes; ++i) {
+        const float* src = base + (l0 + i) * ld;
+        for (Index p = 0; p < kc; ++p) panel[p * W + i] = src[p];
+      }
+    }
+  }
+}
+
+// op(A)(i0 .. i0+mc, p0 .. p0+kc) into panels of kMr rows.
+void packA(const float* a, Index lda, bool transpose, Index i0, Index mc, Index p0, Index kc,
+           float* dst) {
+  packPanels<kMr>(transpose ? a + p0 + i0 * lda : a + i0 + p0 * lda, lda, !transpose, mc, kc,
+                  dst);
+}
+
+// op(B)(p0 .. p0+kc, j0 .. j0+nc) into panels of kNr columns.
+void packB(const float* b, Index ldb, bool transpose, Index p0, Index kc, Index j0, Index nc,
+           float* dst) {
+  packPanels<kNr>(transpose ? b + j0 + p0 * ldb : b + p0 + j0 * ldb, ldb, transpose, nc, kc,
+                  dst);
+}
+
+// C tile (rows x cols valid) += packed A panel (kc x kMr) * packed B panel (kc x kNr),
+// or = with overwrite (C is then not read).
 void microKernel(Index kc, const float* ap, const float* bp, float* c, Index ldc, Index rows,
-                 Index cols) {
+                 Index cols, bool overwrite) {
   __m512 lo[kNr], hi[kNr];
 #pragma GCC unroll 12
   for (int j = 0; j < kNr; ++j) lo[j] = hi[j] = _mm512_setzero_ps();
@@ -100,7 +101,10 @@ void microKernel(Index kc, const float* ap, const float* bp, float* c, Index ldc
   const __mmask16 m0 = rowMask(rows), m1 = rowMask(std::max<Index>(rows - 16, 0));
   for (Index j = 0; j < cols; ++j) {
     float* cj = c + j * ldc;
-    if (rows == kMr) {
+    if (overwrite) {
+      _mm512_mask_storeu_ps(cj, m0, lo[j]);
+      if (m1) _mm512_mask_storeu_ps(cj + 16, m1, hi[j]);
+    } else if (rows == kMr) {
       _mm512_storeu_ps(cj, _mm512_add_ps(_mm512_loadu_ps(cj), lo[j]));
       _mm512_storeu_ps(cj + 16, _mm512_add_ps(_mm512_loadu_ps(cj + 16), hi[j]));
     } else {
@@ -118,8 +122,14 @@ void microKernel(Index kc, const float* ap, const float* bp, float* c, Index ldc
 bool haveSgemmAvx512() { return true; }
 
 void sgemmAvx512(Index m, Index n, Index k, const float* a, Index lda, bool transpose_a,
-                 const float* b, Index ldb, bool transpose_b, float* c, Index ldc) {
-  if (m <= 0 || n <= 0 || k <= 0) return;
+                 const float* b, Index ldb, bool transpose_b, float* c, Index ldc,
+                 bool accumulate) {
+  if (m <= 0 || n <= 0) return;
+  if (k <= 0) {
+    if (!accumulate)
+      for (Index j = 0; j < n; ++j) std::fill(c + j * ldc, c + j * ldc + m, 0.0f);
+    return;
+  }
   const Index kc_max = std::min(k, kKc);
   const Index mc_max = (std::min(m, kMc) + kMr - 1) / kMr * kMr;
   const Index nc_max = (std::min(n, kNc) + kNr - 1) / kNr * kNr;
@@ -138,7 +148,7 @@ void sgemmAvx512(Index m, Index n, Index k, const float* a, Index lda, bool tran
           const Index cols = std::min(kNr, nc - c0);
           for (Index r0 = 0; r0 < mc; r0 += kMr) {
             microKernel(kc, block_a + r0 * kc, bp, c + (i0 + r0) + (j0 + c0) * ldc, ldc,
-                        std::min(kMr, mc - r0), cols);
+                        std::min(kMr, mc - r0), cols, !accumulate && p0 == 0);
           }
         }
       }
@@ -151,7 +161,7 @@ void sgemmAvx512(Index m, Index n, Index k, const float* a, Index lda, bool tran
 bool haveSgemmAvx512() { return false; }
 
 void sgemmAvx512(Index, Index, Index, const float*, Index, bool, const float*, Index, bool,
-                 float*, Index) {
+                 float*, Index, bool) {
   throw std::logic_error("sgemmAvx512: this build has no AVX-512");
 }
 
