@@ -39,14 +39,16 @@ if [ "$ci" = 1 ]; then
   ws=${CEMRL_ASAN_WS:-$repo/.ws_asan_ci}
   rostests=${CEMRL_ASAN_ROSTESTS:-graph_lockstep}
   # What the nodes and the loop stand on: layers and losses, the encoder and SAC, the
-  # buffer, checkpoints, the environment, the trainer's save/resume, the bag guard.
+  # buffer, checkpoints, the environment, the trainer's save/resume, the bag guard, the
+  # AVX-512 product kernel and the two-thread pair.
   # Left to the full mode: the slow learning tests, the kill tests (fork-heavy), each
   # robot's model tests and the one-function nn tests covered by these.
-  ci_unit=${CEMRL_ASAN_CI_UNIT:-nn_test_linear nn_test_mlp nn_test_adam nn_test_tanh_gaussian
-    nn_test_gaussian_kl model_test_gmm_encoder model_test_sac model_test_elbo
-    data_test_replay_buffer data_test_normalizer io_test_checkpoint io_test_crc32
-    env_test_environment env_test_task_trigger env_test_env_config train_test_cemrl_trainer
-    ros_test_transition_wire_check ros_test_bag_transition}
+  ci_unit=${CEMRL_ASAN_CI_UNIT:-nn_test_gemm nn_test_task_pair nn_test_linear nn_test_mlp
+    nn_test_adam nn_test_tanh_gaussian nn_test_gaussian_kl model_test_gmm_encoder
+    model_test_sac model_test_elbo data_test_replay_buffer data_test_normalizer
+    io_test_checkpoint io_test_crc32 env_test_environment env_test_task_trigger
+    env_test_env_config train_test_cemrl_trainer ros_test_transition_wire_check
+    ros_test_bag_transition}
   # Test cases left out of those binaries: SacLearning trains a policy to a goal, 134 s
   # under ASan here, more than everything else together.
   ci_filter=${CEMRL_ASAN_CI_FILTER:--SacLearning.*}
