@@ -1,0 +1,62 @@
+#!/usr/bin/env python3
+"""Plot the evaluation returns of several cemrl_train runs against env steps (PNG).
+
+usage: plot_compare.py A/progress.csv B/progress.csv ... --label A --label B
+                       [--out compare.png] [--reference NAME] [--max-steps N]
+
+Per run: the per-epoch evaluation with the task fixed per episode (zero-shot, the
+CEMRL protocol) and, for pearl-mode runs, the few-shot return (PEARL's protocol: the
+last of a task's episodes, posterior from the earlier ones); the released CEMRL results
+as reference points.
+"""
+import argparse
+import math
+
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+from plot_training import REFERENCE, column, read  # noqa: E402
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("csv", nargs="+")
+    ap.add_argument("--label", action="append", default=[],
+                    help="one per CSV, in order (default: the CSV path)")
+    ap.add_argument("--out", default="compare.png")
+    ap.add_argument("--reference", choices=sorted(REFERENCE), default=None)
+    ap.add_argument("--max-steps", type=float, default=math.inf,
+                    help="leave out epochs past this many env steps")
+    ap.add_argument("--title", default=None)
+    args = ap.parse_args()
+    if args.label and len(args.label) != len(args.csv):
+        ap.error(f"{len(args.label)} labels for {len(args.csv)} CSVs")
+    labels = args.label or args.csv
+
+    fig, ax = plt.subplots(figsize=(8, 5))
+    for path, label in zip(args.csv, labels):
+        rows = [r for r in read(path) if float(r["env_steps"]) <= args.max_steps]
+        steps = [s / 1e3 for s in column(rows, "env_steps")]
+        line, = ax.plot(steps, column(rows, "eval_return_fixed"), "o-", ms=3,
+                        label=f"{label}: zero-shot, task fixed")
+        few = column(rows, "eval_return_few_shot")
+        if not all(math.isnan(v) for v in few):
+            ax.plot(steps, few, "--", color=line.get_color(),
+                    label=f"{label}: few-shot (PEARL protocol)")
+    if args.reference:
+        ref = [(s, r) for s, r in REFERENCE[args.reference] if s <= args.max_steps]
+        ax.plot([s / 1e3 for s, _ in ref], [r for _, r in ref], "k*", ms=10,
+                label="released CEMRL")
+    ax.set_xlabel("environment steps (k)")
+    ax.set_ylabel("mean episode return (5 test episodes per epoch)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    ax.set_title(args.title or "evaluation return against env steps")
+    fig.tight_layout()
+    fig.savefig(args.out, dpi=110)
+    print(args.out)
+
+
+if __name__ == "__main__":
+    main()
