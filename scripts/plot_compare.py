@@ -16,7 +16,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from plot_training import REFERENCE, column, read  # noqa: E402
+from plot_training import REFERENCE, column, plot_reference, read  # noqa: E402
 
 
 def main():
@@ -45,9 +45,8 @@ def main():
             ax.plot(steps, few, "--", color=line.get_color(),
                     label=f"{label}: few-shot (PEARL protocol)")
     if args.reference:
-        ref = [(s, r) for s, r in REFERENCE[args.reference] if s <= args.max_steps]
-        ax.plot([s / 1e3 for s, _ in ref], [r for _, r in ref], "k*", ms=10,
-                label="released CEMRL")
+        plot_reference(ax, args.reference, unit=1e3, max_steps=args.max_steps,
+                       label="released CEMRL")
     ax.set_xlabel("environment steps (k)")
     ax.set_ylabel("mean episode return (5 test episodes per epoch)")
     ax.grid(alpha=0.3)

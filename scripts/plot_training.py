@@ -43,6 +43,13 @@ def column(rows, name):
     return out
 
 
+def plot_reference(ax, name, unit=1e6, max_steps=math.inf,
+                   label="released CEMRL (no switches)"):
+    """The released CEMRL returns of environment `name` as stars, steps divided by unit."""
+    ref = [(s, r) for s, r in REFERENCE[name] if s <= max_steps]
+    ax.plot([s / unit for s, _ in ref], [r for _, r in ref], "k*", ms=10, label=label)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("csv")
@@ -61,9 +68,7 @@ def main():
     ax.plot(steps, column(rows, "eval_return_fixed"), "s-", ms=3, label="eval, task fixed")
     ax.plot(steps, column(rows, "collect_return"), ":", label="collection (stochastic)")
     if args.reference:
-        ref = REFERENCE[args.reference]
-        ax.plot([s / 1e6 for s, _ in ref], [r for _, r in ref], "k*", ms=10,
-                label="released CEMRL (no switches)")
+        plot_reference(ax, args.reference)
     ax.set_xlabel("environment steps (M)")
     ax.set_ylabel("mean episode return")
     ax.legend(fontsize=8)

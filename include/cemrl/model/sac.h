@@ -92,7 +92,7 @@ struct SacLosses {
 // The rng draws eps (A x B) then eps' (A x B), column by column.
 // With threads = 2 the critics' work (and a' with the target critics) runs beside the
 // policy's on a second thread, the same arithmetic in the same order per network: the
-// same bits as one thread, 1.9x faster on two free cores (bench/learning_bench).
+// same bits as one thread, 1.7-1.9x faster on two free cores (bench/learning_bench).
 //
 // Not copyable (the optimisers point into the networks); movable.
 // At constant batch size neither update() nor act() touches the heap, and act() keeps

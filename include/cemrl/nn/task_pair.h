@@ -13,9 +13,10 @@ namespace cemrl::nn {
 // thread, the first on the caller; run() returns when both are done. With threads = 1
 // there is no worker and run() does the two one after the other, so code written as
 // pairs computes the same bits either way (each piece must only write its own state).
-// Why a hand-made pair and not a pool or OpenMP: SAC's two critics are the one split
-// that halves an update on two cores, and a wake-up per piece (~1 ms of work) keeps the
-// worker off the CPU between updates, where a spinning pool would take it from the sim.
+// Why a hand-made pair and not a pool or OpenMP: the splits that pay on two cores are
+// in pairs (SAC's critics, the encoder's two column halves, the decoder's two MLPs), and
+// a wake-up per piece (~1 ms of work) keeps the worker off the CPU between updates,
+// where a spinning pool would take it from the sim.
 // run() neither allocates nor copies the callables. An exception in either piece is
 // rethrown by run() after both have finished (the worker's first).
 // A copy has the same thread count and a worker of its own (a worker is never shared).

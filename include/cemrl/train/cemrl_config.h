@@ -77,7 +77,7 @@ struct CemrlConfig {
   static CemrlConfig fromFile(const std::string& path);
   static CemrlConfig fromText(const std::string& yaml);
 
-  // train.threads and the copies the SAC and encoder configs take of it.
+  // train.threads and the copies the SAC, encoder and decoder configs take of it.
   void setThreads(int threads) {
     train.threads = sac.threads = encoder.threads = decoder.threads = threads;
   }

@@ -27,8 +27,7 @@ Decoder<Scalar>::Decoder(const DecoderConfig& config, std::mt19937_64& rng)
 
 template <typename Scalar>
 void Decoder<Scalar>::setThreads(int threads) {
-  if (threads != 1 && threads != 2) throw std::invalid_argument("Decoder: threads must be 1 or 2");
-  pair_.reset(threads);
+  pair_.reset(threads);  // throws unless 1 or 2
   config_.threads = threads;
 }
 

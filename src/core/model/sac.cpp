@@ -91,8 +91,7 @@ Sac<Scalar>::Sac(const SacConfig& config, std::mt19937_64&& init_rng)
 
 template <typename Scalar>
 void Sac<Scalar>::setThreads(int threads) {
-  if (threads != 1 && threads != 2) throw std::invalid_argument("Sac: threads must be 1 or 2");
-  pair_->reset(threads);
+  pair_->reset(threads);  // throws unless 1 or 2
   config_.threads = threads;
 }
 
