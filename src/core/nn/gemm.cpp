@@ -2,20 +2,12 @@
 
 #include <type_traits>
 
+#include "cemrl/nn/packing_scratch.h"
 #include "cemrl/nn/sgemm_avx512.h"
 #include "cemrl/nn/shape_check.h"
 
 namespace cemrl::nn {
 namespace {
-
-// Packing buffers shared by all products of one thread.
-template <typename Scalar>
-Scalar* scratch(int which, Index size) {
-  thread_local Vector<Scalar> buffers[2];
-  Vector<Scalar>& v = buffers[which];
-  if (v.size() < size) v.resize(size);
-  return v.data();
-}
 
 // Eigen's blocking sizes (the same heuristic its own products use) over our buffers.
 template <typename Scalar>
@@ -27,8 +19,8 @@ class ScratchBlocking : public Eigen::internal::level3_blocking<Scalar, Scalar> 
     this->m_kc = k;
     Eigen::internal::computeProductBlockingSizes<Scalar, Scalar, 1>(this->m_kc, this->m_mc,
                                                                    this->m_nc, Index(1));
-    this->m_blockA = scratch<Scalar>(0, this->m_mc * this->m_kc);
-    this->m_blockB = scratch<Scalar>(1, this->m_kc * this->m_nc);
+    this->m_blockA = packingScratch<Scalar>(0, this->m_mc * this->m_kc);
+    this->m_blockB = packingScratch<Scalar>(1, this->m_kc * this->m_nc);
   }
 };
 

@@ -1,5 +1,7 @@
 #include "cemrl/nn/sgemm_avx512.h"
 
+#include "cemrl/nn/packing_scratch.h"
+
 #include <algorithm>
 #include <stdexcept>
 
@@ -18,14 +20,6 @@ constexpr Index kNr = 12;    // columns of a micro-tile: 2 x 12 = 24 accumulator
 constexpr Index kKc = 256;   // depth of a block (B micro-panel 12 KiB, L1)
 constexpr Index kMc = 128;   // rows of the packed A block (kMc x kKc floats: 128 KiB, L2)
 constexpr Index kNc = 2040;  // columns of the packed B block (a multiple of kNr)
-
-// Per-thread packing buffers, grown only when a larger block comes.
-float* scratch(int which, Index size) {
-  thread_local Vector<float> buffers[2];
-  Vector<float>& v = buffers[which];
-  if (v.size() < size) v.resize(size);
-  return v.data();
-}
 
 __mmask16 rowMask(Index rows) {
   return rows >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << rows) - 1u);
@@ -133,8 +127,8 @@ void sgemmAvx512(Index m, Index n, Index k, const float* a, Index lda, bool tran
   const Index kc_max = std::min(k, kKc);
   const Index mc_max = (std::min(m, kMc) + kMr - 1) / kMr * kMr;
   const Index nc_max = (std::min(n, kNc) + kNr - 1) / kNr * kNr;
-  float* block_a = scratch(0, mc_max * kc_max);
-  float* block_b = scratch(1, nc_max * kc_max);
+  float* block_a = packingScratch<float>(0, mc_max * kc_max);
+  float* block_b = packingScratch<float>(1, nc_max * kc_max);
   for (Index j0 = 0; j0 < n; j0 += kNc) {
     const Index nc = std::min(kNc, n - j0);
     for (Index p0 = 0; p0 < k; p0 += kKc) {
