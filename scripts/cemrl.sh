@@ -68,7 +68,11 @@ run_tests() {
   rm -rf "$ws/build/test_results"
   log "building and running the tests (gtest unit tests and rostests)"
   local rc=0
-  (cd "$ws" && catkin_make run_tests -j"$jobs" >"$ws/test.log" 2>&1) || rc=$?
+  # Unit tests two at a time, then the rostests one at a time: several of them check
+  # real-time rates and latencies, which a second graph on the same 2 cores would cut.
+  (cd "$ws" && catkin_make tests -j"$jobs" &&
+    catkin_make run_tests_cemrl_ros_gtest -j"$jobs" &&
+    catkin_make run_tests_cemrl_ros_rostest -j1) >"$ws/test.log" 2>&1 || rc=$?
   # catkin_make run_tests exits 0 even when tests fail: the verdict is
   # catkin_test_results' (non-zero on any failure or missing result).
   grep -E '^\[ *(RUN|OK|FAILED|PASSED) *\]|^\[ROSTEST\]|^\[ROSUNIT\]|FAILURE|Error' "$ws/test.log" | tail -n 400 || true
