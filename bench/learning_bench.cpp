@@ -30,6 +30,11 @@
 #include "cemrl/nn/adam.h"
 #include "cemrl/nn/param.h"
 #include "cemrl/nn/random.h"
+#include "cemrl/nn/sgemm_blocked.h"
+
+#if defined(__AVX2__) || defined(__AVX512F__)
+#include <immintrin.h>
+#endif
 
 namespace {
 
@@ -53,6 +58,43 @@ struct Options {
     return only.empty() || ("," + only + ",").find("," + key + ",") != std::string::npos;
   }
 };
+
+// One core's float FMA peak for the widest vectors this build uses, measured: independent
+// accumulators (more than FMA latency x FMA ports), about 0.3 s. The % of peak printed by
+// run_learning_bench.sh is against this, so it holds on whatever CPU runs the bench.
+double measuredPeakGflops() {
+#if defined(__AVX512F__)
+  using V = __m512;
+  constexpr int kLanes = 16, kAcc = 24;  // of 32 registers
+  auto fma = [](V a, V b, V c) { return _mm512_fmadd_ps(a, b, c); };
+  auto set = [](float x) { return _mm512_set1_ps(x); };
+  auto first = [](V v) { return _mm512_cvtss_f32(v); };
+#elif defined(__AVX2__) && defined(__FMA__)
+  using V = __m256;
+  constexpr int kLanes = 8, kAcc = 12;  // of 16 registers (more spill to the stack)
+  auto fma = [](V a, V b, V c) { return _mm256_fmadd_ps(a, b, c); };
+  auto set = [](float x) { return _mm256_set1_ps(x); };
+  auto first = [](V v) { return _mm256_cvtss_f32(v); };
+#else
+  return 0.0;
+#endif
+#if defined(__AVX512F__) || (defined(__AVX2__) && defined(__FMA__))
+  V acc[kAcc];
+  for (int i = 0; i < kAcc; ++i) acc[i] = set(0.001f * static_cast<float>(i));
+  const V a = set(0.9999f), b = set(1e-4f);
+  const long iterations = 20000000;
+  const auto start = Clock::now();
+  for (long it = 0; it < iterations; ++it) {
+#pragma GCC unroll 24
+    for (int i = 0; i < kAcc; ++i) acc[i] = fma(a, b, acc[i]);
+  }
+  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  float sink = 0.0f;
+  for (int i = 0; i < kAcc; ++i) sink += first(acc[i]);
+  if (sink == -1.0f) std::printf(" ");  // keeps the loop's result alive
+  return static_cast<double>(iterations) * kAcc * kLanes * 2.0 / seconds * 1e-9;
+#endif
+}
 
 double msSince(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
@@ -354,6 +396,13 @@ int main(int argc, char** argv) {
       "Eigen SIMD %s\n",
       Eigen::nbThreads(), openmp, simd);
   std::printf("SETTING ours_simd %s\n", simd);
+  const char* kernel = cemrl::nn::sgemmKernelName();
+  std::printf("ours: float products on %s\n",
+              kernel ? (std::string("our ") + kernel + " kernel").c_str() : "Eigen's kernel");
+  std::printf("SETTING ours_kernel %s\n", kernel ? kernel : "eigen");
+  const double peak = measuredPeakGflops();
+  std::printf("measured FMA peak of one core (float, %s): %.1f GFLOP/s\n", simd, peak);
+  std::printf("SETTING peak_gflops_per_core %.1f\n", peak);
   std::fflush(stdout);
 
   if (opt.wanted("sac_update")) benchSac(opt, "sac_update", 1);

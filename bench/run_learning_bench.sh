@@ -105,7 +105,7 @@ logs = sys.argv[1]
 RUNS = [("ours", "ours.log"), ("ours", "ours_pass2.log"), ("t1", "torch_1.log"),
         ("t1", "torch_1_pass2.log"), ("t1b", "torch_1b.log"), ("t2", "torch_2.log")]
 LABELS = {"t1": "1 thr", "t1b": "1 thr+BLAS2", "t2": "2 thr"}
-results, simd = {}, "AVX-512"
+results, simd, peak = {}, "AVX-512", 0.0
 for run, name in RUNS:
     results.setdefault(run, {})
     with open(f"{logs}/{name}") as f:
@@ -113,14 +113,18 @@ for run, name in RUNS:
             parts = line.split()
             if parts[:2] == ["SETTING", "ours_simd"]:
                 simd = parts[2]
+            if parts[:2] == ["SETTING", "peak_gflops_per_core"]:
+                peak = float(parts[2])
             if parts and parts[0] == "RESULT":
                 key, values = parts[1], [float(x) for x in parts[3:]]
                 old = results[run].get(key)
                 # Two passes of a training step: keep the pass with the lower median.
                 if old is None or (parts[2] == "step" and values[0] < old[1][0]):
                     results[run][key] = (parts[2], values)
-# Measured FMA peak of one core of this machine (docs/platform.md) for the ISA ours uses.
-peak = {"AVX-512": 228.0, "AVX2": 114.0}.get(simd, 114.0)
+# One core's FMA peak for the ISA ours uses, as learning_bench measured it on this run's
+# CPU (docs/platform.md's machine: 228 AVX-512, 114 AVX2); if missing, platform.md's.
+if peak <= 0:
+    peak = {"AVX-512": 228.0, "AVX2": 114.0}.get(simd, 114.0)
 
 # (our key, label, PyTorch's key, PyTorch run with the same thread count)
 STEPS = [("sac_update", "SAC update (B 256, 3x300)", "sac_update", "t1"),
@@ -175,7 +179,7 @@ for row in rows:
     show(row)
 print(f"\nWall-clock medians; ratio = PyTorch / ours (> 1: ours faster). GFLOP/s from the "
       f"analytic matrix-product FLOPs printed above; % of the measured {simd} FMA peak of the cores used "
-      f"({peak:.0f} GFLOP/s per core; both cores: 449). Latency p99s include preemption by other "
+      f"({peak:.0f} GFLOP/s per core, {2 * peak:.0f} for both). Latency p99s include preemption by other "
       f"processes whenever the load average (printed above) exceeds the core count.")
 
 print("\nProcess CPU time per training step [ms] (all threads; less sensitive to other load),"

@@ -8,9 +8,9 @@ namespace cemrl::nn {
 // already have the result's shape. Why not plain Eigen: for products too large for its
 // 128 KiB stack limit, Eigen mallocs and frees its packing buffers on every call
 // (about every product of a 300-wide layer at batch 256). This routes those products
-// to our AVX-512 float kernel (sgemm_avx512.h) where the build has it, else to Eigen's
-// own kernel, both with packing buffers kept per thread, grown only when a bigger
-// product comes, so a training step at constant shapes does not touch the heap.
+// to our float kernel (sgemm_blocked.h: AVX-512 or AVX2) where the build has one, else
+// to Eigen's own kernel, both with packing buffers kept per thread, grown only when a
+// bigger product comes, so a training step at constant shapes does not touch the heap.
 // Small products and matrix-vector products go through Eigen as usual (no heap there).
 // One product runs on the calling thread (threads split work above it: TaskPair).
 template <typename Scalar>

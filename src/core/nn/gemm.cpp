@@ -3,7 +3,7 @@
 #include <type_traits>
 
 #include "cemrl/nn/packing_scratch.h"
-#include "cemrl/nn/sgemm_avx512.h"
+#include "cemrl/nn/sgemm_blocked.h"
 #include "cemrl/nn/shape_check.h"
 
 namespace cemrl::nn {
@@ -61,9 +61,9 @@ void gemm(Matrix<Scalar>& c, const ConstRef<Scalar>& a, bool transpose_a,
     return;
   }
   if constexpr (std::is_same_v<Scalar, float>) {
-    if (haveSgemmAvx512()) {
-      sgemmAvx512(m, n, k, a.data(), a.outerStride(), transpose_a, b.data(), b.outerStride(),
-                  transpose_b, c.data(), c.outerStride(), accumulate);
+    if (sgemmKernelPays(m, n, k)) {
+      sgemmBlocked(m, n, k, a.data(), a.outerStride(), transpose_a, b.data(), b.outerStride(),
+                   transpose_b, c.data(), c.outerStride(), accumulate);
       return;
     }
   }

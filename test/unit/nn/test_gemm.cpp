@@ -2,9 +2,11 @@
 
 #include <random>
 #include <stdexcept>
+#include <type_traits>
 
 #include "cemrl/nn/gemm.h"
 #include "cemrl/nn/random.h"
+#include "cemrl/nn/sgemm_blocked.h"
 
 using namespace cemrl::nn;
 
@@ -16,9 +18,23 @@ Matrix<S> randn(Index r, Index c, std::mt19937_64& rng) {
   return m;
 }
 
+// gemm, or our float kernel called directly (gemm routes small products to Eigen).
+template <typename S>
+void product(bool direct, Matrix<S>& c, const Matrix<S>& a, bool ta, const Matrix<S>& b,
+             bool tb, bool accumulate) {
+  if constexpr (std::is_same_v<S, float>) {
+    if (direct) {
+      sgemmBlocked(c.rows(), c.cols(), ta ? a.rows() : a.cols(), a.data(), a.outerStride(), ta,
+                   b.data(), b.outerStride(), tb, c.data(), c.outerStride(), accumulate);
+      return;
+    }
+  }
+  gemm<S>(c, a, ta, b, tb, accumulate);
+}
+
 // All four transpose combinations, assign and accumulate, against Eigen's product.
 template <typename S>
-void checkAgainstEigen(Index m, Index n, Index k, double tol) {
+void checkAgainstEigen(Index m, Index n, Index k, double tol, bool direct = false) {
   std::mt19937_64 rng(m * 1000003 + n * 1009 + k);
   for (int ta = 0; ta < 2; ++ta)
     for (int tb = 0; tb < 2; ++tb) {
@@ -29,11 +45,11 @@ void checkAgainstEigen(Index m, Index n, Index k, double tol) {
       const Matrix<S> expected = opa * opb;
       Matrix<S> c = randn<S>(m, n, rng);
       const Matrix<S> c0 = c;
-      gemm<S>(c, a, ta, b, tb, true);
+      product<S>(direct, c, a, ta, b, tb, true);
       const double scale = 1.0 + expected.cwiseAbs().maxCoeff();
       EXPECT_LT((c - c0 - expected).cwiseAbs().maxCoeff() / scale, tol)
           << m << "x" << n << "x" << k << " ta " << ta << " tb " << tb;
-      gemm<S>(c, a, ta, b, tb, false);
+      product<S>(direct, c, a, ta, b, tb, false);
       EXPECT_LT((c - expected).cwiseAbs().maxCoeff() / scale, tol)
           << m << "x" << n << "x" << k << " ta " << ta << " tb " << tb;
     }
@@ -56,13 +72,21 @@ TEST(Gemm, MatchesEigenLargeFloat) {
   checkAgainstEigen<float>(513, 300, 700, 1e-5);  // more than one block in every direction
 }
 
-// The AVX-512 float kernel (when built): tiles of 32 x 12, blocks of 256 deep, 128 rows,
-// 2040 columns; every edge below is off a multiple, and each side of every block limit.
+// Our float kernel (when built), called directly: tiles of 32 x 12 (AVX-512) or 16 x 6
+// (AVX2), blocks of 256 deep, 128 rows, 2040 columns; every edge below is off a
+// multiple, and each side of every block limit.
 TEST(Gemm, FloatKernelEdgesMatchEigen) {
-  for (Index m : {2, 15, 16, 17, 31, 32, 33, 127, 129})
-    for (Index n : {2, 11, 12, 13, 25})
-      for (Index k : {1, 7, 255, 257}) checkAgainstEigen<float>(m, n, k, 1e-5);
-  checkAgainstEigen<float>(40, 2053, 30, 1e-5);  // past one B block of columns
+  if (!haveSgemmKernel()) GTEST_SKIP() << "this build has no float kernel of ours";
+  for (Index m : {2, 7, 8, 9, 15, 16, 17, 31, 32, 33, 127, 129})
+    for (Index n : {2, 5, 6, 7, 11, 12, 13, 25})
+      for (Index k : {1, 7, 255, 257}) checkAgainstEigen<float>(m, n, k, 1e-5, true);
+  checkAgainstEigen<float>(40, 2053, 30, 1e-5, true);  // past one B block of columns
+}
+
+// gemm takes our kernel only where it is faster, and gives Eigen's result either way.
+TEST(Gemm, FloatRoutingKeepsResults) {
+  for (Index n : {1, 10, 32, 64, 256}) checkAgainstEigen<float>(200, n, 47, 1e-5);
+  checkAgainstEigen<float>(6, 300, 200, 1e-5);
 }
 
 TEST(Gemm, FloatBlocksWithOuterStrideAndAccumulate) {
