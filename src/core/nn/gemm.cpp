@@ -61,7 +61,7 @@ void gemm(Matrix<Scalar>& c, const ConstRef<Scalar>& a, bool transpose_a,
     return;
   }
   if constexpr (std::is_same_v<Scalar, float>) {
-    if (sgemmKernelPays(m, n, k)) {
+    if (sgemmKernelPays(m, n, k, transpose_a)) {
       sgemmBlocked(m, n, k, a.data(), a.outerStride(), transpose_a, b.data(), b.outerStride(),
                    transpose_b, c.data(), c.outerStride(), accumulate);
       return;

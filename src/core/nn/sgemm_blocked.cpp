@@ -40,6 +40,7 @@ struct Kernel {
   // Smallest products worth packing (below: Eigen's product); measured on Zen 5 with every
   // shape through this kernel, so no limit.
   static constexpr Index kMinRows = 1, kMinCols = 1;
+  static constexpr Index kDirectBelowCols = 0, kMinDirectCols = 1;  // A always packed
 
   static __mmask16 rowMask(Index rows) {
     return rows >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << rows) - 1u);
@@ -77,8 +78,8 @@ struct Kernel {
 
   // C tile (rows x cols valid) += packed A panel (kc x kMr) * packed B panel (kc x kNr),
   // or = with overwrite (C is then not read).
-  static void micro(Index kc, const float* ap, const float* bp, float* c, Index ldc,
-                    Index rows, Index cols, bool overwrite) {
+  static void micro(Index kc, const float* ap, Index a_step, const float* bp, float* c,
+                    Index ldc, Index rows, Index cols, bool overwrite, bool /*in_place*/) {
     __m512 lo[kNr], hi[kNr];
 #pragma GCC unroll 12
     for (int j = 0; j < kNr; ++j) lo[j] = hi[j] = _mm512_setzero_ps();
@@ -91,7 +92,7 @@ struct Kernel {
         lo[j] = _mm512_fmadd_ps(a0, bj, lo[j]);
         hi[j] = _mm512_fmadd_ps(a1, bj, hi[j]);
       }
-      ap += kMr;
+      ap += a_step;
       bp += kNr;
     }
     const __mmask16 m0 = rowMask(rows), m1 = rowMask(std::max<Index>(rows - 16, 0));
@@ -131,6 +132,12 @@ struct Kernel {
   // Below these, packing costs more than the tile gains (Zen 2, 200-wide layers: 0.6x
   // Eigen at 10 columns, 0.8x at 32, even at 64; a 6-row head 0.7x), so Eigen's product.
   static constexpr Index kMinRows = 16, kMinCols = 64;
+  // Below this many columns op(A) = A is read in place, not packed (its columns hold a
+  // tile's rows contiguously): packing a 200 x 200 weight matrix cost more than
+  // multiplying it by a belief tick's 10 columns, and even at 128-256 columns the packed
+  // copy was slower (Zen 2: 78-87 against 88-91 GFLOP/s); at 2560 columns packing wins.
+  static constexpr Index kDirectBelowCols = 1024;
+  static constexpr Index kMinDirectCols = 2;
 
   // Lanes 0 .. n-1 of 8 set (n clamped to [0, 8]): AVX2's masked loads and stores.
   static __m256i laneMask(Index n) {
@@ -166,21 +173,34 @@ struct Kernel {
     }
   }
 
-  static void micro(Index kc, const float* ap, const float* bp, float* c, Index ldc,
-                    Index rows, Index cols, bool overwrite) {
+  // a_step: floats from one depth of the A panel to the next (kMr packed, lda in place).
+  // In place, a tile with fewer than kMr rows loads A masked (never past the matrix).
+  static void micro(Index kc, const float* ap, Index a_step, const float* bp, float* c,
+                    Index ldc, Index rows, Index cols, bool overwrite, bool in_place) {
+    if (in_place && rows < kMr) {
+      microTile<true>(kc, ap, a_step, bp, c, ldc, rows, cols, overwrite);
+    } else {
+      microTile<false>(kc, ap, a_step, bp, c, ldc, rows, cols, overwrite);
+    }
+  }
+
+  template <bool kMaskedA>
+  static void microTile(Index kc, const float* ap, Index a_step, const float* bp, float* c,
+                        Index ldc, Index rows, Index cols, bool overwrite) {
+    const __m256i m0 = laneMask(rows), m1 = laneMask(rows - 8);
     __m256 lo[kNr], hi[kNr];
 #pragma GCC unroll 6
     for (int j = 0; j < kNr; ++j) lo[j] = hi[j] = _mm256_setzero_ps();
     for (Index p = 0; p < kc; ++p) {
-      const __m256 a0 = _mm256_loadu_ps(ap);
-      const __m256 a1 = _mm256_loadu_ps(ap + 8);
+      const __m256 a0 = kMaskedA ? _mm256_maskload_ps(ap, m0) : _mm256_loadu_ps(ap);
+      const __m256 a1 = kMaskedA ? _mm256_maskload_ps(ap + 8, m1) : _mm256_loadu_ps(ap + 8);
 #pragma GCC unroll 6
       for (int j = 0; j < kNr; ++j) {
         const __m256 bj = _mm256_broadcast_ss(bp + j);
         lo[j] = _mm256_fmadd_ps(a0, bj, lo[j]);
         hi[j] = _mm256_fmadd_ps(a1, bj, hi[j]);
       }
-      ap += kMr;
+      ap += a_step;
       bp += kNr;
     }
     // Loops over j unrolled with constant indices: a runtime index into lo/hi would keep
@@ -200,7 +220,6 @@ struct Kernel {
       }
       return;
     }
-    const __m256i m0 = laneMask(rows), m1 = laneMask(rows - 8);
 #pragma GCC unroll 6
     for (int j = 0; j < kNr; ++j) {
       if (j >= cols) break;
@@ -236,8 +255,10 @@ void packB(const float* b, Index ldb, bool transpose, Index p0, Index kc, Index 
 
 const char* sgemmKernelName() { return Kernel::kName; }
 
-bool sgemmKernelPays(Index m, Index n, Index) {
-  return m >= Kernel::kMinRows && n >= Kernel::kMinCols;
+bool sgemmKernelPays(Index m, Index n, Index, bool transpose_a) {
+  if (m < Kernel::kMinRows) return false;
+  if (!transpose_a && n < Kernel::kDirectBelowCols) return n >= Kernel::kMinDirectCols;
+  return n >= Kernel::kMinCols;
 }
 
 void sgemmBlocked(Index m, Index n, Index k, const float* a, Index lda, bool transpose_a,
@@ -254,7 +275,9 @@ void sgemmBlocked(Index m, Index n, Index k, const float* a, Index lda, bool tra
   const Index kc_max = std::min(k, kKc);
   const Index mc_max = (std::min(m, kMc) + kMr - 1) / kMr * kMr;
   const Index nc_max = (std::min(n, kNc) + kNr - 1) / kNr * kNr;
-  float* block_a = packingScratch<float>(0, mc_max * kc_max);
+  // A read in place (not packed): only where the kernel asks for it.
+  const bool in_place = !transpose_a && n < Kernel::kDirectBelowCols;
+  float* block_a = packingScratch<float>(0, in_place ? 0 : mc_max * kc_max);
   float* block_b = packingScratch<float>(1, nc_max * kc_max);
   for (Index j0 = 0; j0 < n; j0 += kNc) {
     const Index nc = std::min(kNc, n - j0);
@@ -263,13 +286,14 @@ void sgemmBlocked(Index m, Index n, Index k, const float* a, Index lda, bool tra
       packB(b, ldb, transpose_b, p0, kc, j0, nc, block_b);
       for (Index i0 = 0; i0 < m; i0 += kMc) {
         const Index mc = std::min(kMc, m - i0);
-        packA(a, lda, transpose_a, i0, mc, p0, kc, block_a);
+        if (!in_place) packA(a, lda, transpose_a, i0, mc, p0, kc, block_a);
         for (Index c0 = 0; c0 < nc; c0 += kNr) {
           const float* bp = block_b + c0 * kc;
           const Index cols = std::min(kNr, nc - c0);
           for (Index r0 = 0; r0 < mc; r0 += kMr) {
-            Kernel::micro(kc, block_a + r0 * kc, bp, c + (i0 + r0) + (j0 + c0) * ldc, ldc,
-                          std::min(kMr, mc - r0), cols, !accumulate && p0 == 0);
+            const float* ap = in_place ? a + (i0 + r0) + p0 * lda : block_a + r0 * kc;
+            Kernel::micro(kc, ap, in_place ? lda : kMr, bp, c + (i0 + r0) + (j0 + c0) * ldc,
+                          ldc, std::min(kMr, mc - r0), cols, !accumulate && p0 == 0, in_place);
           }
         }
       }
@@ -281,7 +305,7 @@ void sgemmBlocked(Index m, Index n, Index k, const float* a, Index lda, bool tra
 
 const char* sgemmKernelName() { return nullptr; }
 
-bool sgemmKernelPays(Index, Index, Index) { return false; }
+bool sgemmKernelPays(Index, Index, Index, bool) { return false; }
 
 void sgemmBlocked(Index, Index, Index, const float*, Index, bool, const float*, Index, bool,
                   float*, Index, bool) {

@@ -74,12 +74,15 @@ TEST(Gemm, MatchesEigenLargeFloat) {
 
 // Our float kernel (when built), called directly: tiles of 32 x 12 (AVX-512) or 16 x 6
 // (AVX2), blocks of 256 deep, 128 rows, 2040 columns; every edge below is off a
-// multiple, and each side of every block limit.
+// multiple, and each side of every block limit. With AVX2, A is read in place (partial
+// tiles masked) below 1024 columns and packed from there: both run here.
 TEST(Gemm, FloatKernelEdgesMatchEigen) {
   if (!haveSgemmKernel()) GTEST_SKIP() << "this build has no float kernel of ours";
   for (Index m : {2, 7, 8, 9, 15, 16, 17, 31, 32, 33, 127, 129})
     for (Index n : {2, 5, 6, 7, 11, 12, 13, 25})
       for (Index k : {1, 7, 255, 257}) checkAgainstEigen<float>(m, n, k, 1e-5, true);
+  for (Index m : {9, 17, 129})
+    for (Index k : {7, 257}) checkAgainstEigen<float>(m, 1031, k, 1e-5, true);
   checkAgainstEigen<float>(40, 2053, 30, 1e-5, true);  // past one B block of columns
 }
 
