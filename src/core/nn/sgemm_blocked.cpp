@@ -155,16 +155,22 @@ struct Kernel {
       const Index lanes = std::min(W, count - l0);
       float* panel = dst + l0 * kc;
       if (lanes_contiguous) {
-        __m256i in[kVectors], out[kVectors];
-        for (Index v = 0; v < kVectors; ++v) {
-          in[v] = laneMask(lanes - 8 * v);
-          out[v] = laneMask(W - 8 * v);
-        }
+        // Masked loads (never past the matrix), plain stores: a masked store is slow on
+        // Zen 2 (it was 12 % of an ELBO step). A panel row narrower than a vector (W = 6)
+        // is stored 8 wide, its last two floats overwritten by the next row; only each
+        // panel's last row is stored masked, so nothing lands past the panel.
+        __m256i in[kVectors];
+        for (Index v = 0; v < kVectors; ++v) in[v] = laneMask(lanes - 8 * v);
         for (Index p = 0; p < kc; ++p) {
           const float* src = base + l0 + p * ld;
           for (Index v = 0; v < kVectors; ++v) {
-            _mm256_maskstore_ps(panel + p * W + 8 * v, out[v],
-                                _mm256_maskload_ps(src + 8 * v, in[v]));
+            const __m256 x = _mm256_maskload_ps(src + 8 * v, in[v]);
+            float* out = panel + p * W + 8 * v;
+            if (W % 8 == 0 || p + 1 < kc) {
+              _mm256_storeu_ps(out, x);
+            } else {
+              _mm256_maskstore_ps(out, laneMask(W - 8 * v), x);
+            }
           }
         }
       } else {
