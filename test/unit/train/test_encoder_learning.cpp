@@ -1,7 +1,9 @@
 // A real learning signal in CI time: on cheetah data from a few goal velocities, the
-// encoder trained by the ELBO alone (no labels) must order the velocities by z.
+// encoder trained by the ELBO alone (no labels) must order the velocities by z. Also a
+// study of the direction classes (disabled: it reports, it does not assert).
 #include <algorithm>
 #include <cstdio>
+#include <utility>
 #include <numeric>
 
 #include <gtest/gtest.h>
@@ -89,6 +91,93 @@ TEST(EncoderLearning, ZOrdersGoalVelocities) {
   std::printf("; Spearman %.3f\n", rho);
   // z may order the velocities either way round: the sign of the code is arbitrary.
   EXPECT_GE(std::abs(rho), 0.9) << "rank correlation " << rho;
+}
+
+// Do the two classes (K = 2) of an encoder trained by the ELBO alone on random-action
+// data from both directions take one direction each? Settings of the shipped direction
+// config (alpha_KL = beta_KL = 1e-2, prior N(k, 0.5^2)), small nets as above; data and
+// initialisation seeds 1..8. Per seed: the share of each direction's full windows whose
+// most likely class is 0, and how well the belief's z (of that class) tells the
+// directions apart (best threshold accuracy, 0.5 = not at all). Run with
+//   .ws/devel/lib/cemrl_ros/train_test_encoder_learning --gtest_also_run_disabled_tests
+//       --gtest_filter='*DirectionClasses*'
+TEST(EncoderLearning, DISABLED_DirectionClassesManySeeds) {
+  EnvConfig ec;
+  ec.episode_length = 100;
+  ec.trigger.mode = TriggerMode::None;
+  ec.tasks.family = TaskFamily::GoalDirection;
+  Environment env(ec);
+  int separated = 0;
+  for (int seed = 1; seed <= 8; ++seed) {
+    ReplayBuffer buffer(20000, env.observationDim(), env.actionDim(), 1);
+    std::mt19937_64 rng(seed);
+    uint64_t episode = 0;
+    Eigen::VectorXd action(env.actionDim());
+    for (int repeat = 0; repeat < 12; ++repeat) {
+      for (double dir : {-1.0, 1.0}) {
+        env.reset(++episode, goalDirectionTask(dir));
+        while (!env.episodeOver()) {
+          for (int i = 0; i < action.size(); ++i) action[i] = nn::uniform(rng, -1, 1);
+          const Transition& t = env.step(action);
+          buffer.add(episode, t.step, t.state.cast<float>(), t.action.cast<float>(),
+                     static_cast<float>(t.reward), t.next_state.cast<float>(), t.done,
+                     static_cast<float>(dir));
+        }
+      }
+    }
+    Normalizer normalizer(buffer.featureDim());
+    normalizer.fit(buffer);
+    EncoderConfig enc_config;
+    enc_config.input_dim = buffer.featureDim();
+    enc_config.hidden = {64, 64};
+    enc_config.context_length = 5;
+    enc_config.num_classes = 2;
+    DecoderConfig dec_config;
+    dec_config.hidden = {64, 64};
+    std::mt19937_64 init(seed + 1);
+    GmmEncoder<float> encoder(enc_config, init);
+    Decoder<float> decoder(dec_config, init);
+    ReconstructionConfig rc;
+    rc.batch_size = 128;
+    rc.max_steps = 1500;
+    rc.lr = 1e-3;
+    rc.alpha_kl = rc.beta_kl = 1e-2;
+    ReconstructionTrainer trainer(rc, encoder, decoder);
+    const ReconstructionStats stats = trainer.train(buffer, normalizer, rng);
+
+    std::vector<int> slots;
+    for (int i = 0; i < buffer.size(); ++i) {
+      if (buffer.step(buffer.slot(i)) >= 6) slots.push_back(buffer.slot(i));  // full windows
+    }
+    Eigen::MatrixXf contexts, mask;
+    buffer.gatherContexts(slots, enc_config.context_length, contexts, mask);
+    normalizer.applyMasked(contexts, mask);
+    encoder.forward(contexts, mask);
+    double class0[2] = {0, 0}, count[2] = {0, 0};
+    std::vector<std::pair<float, int>> z_dir;
+    for (size_t b = 0; b < slots.size(); ++b) {
+      const int forward = buffer.taskParam(slots[b]) > 0;
+      const int k = encoder.mostLikelyClass(static_cast<Eigen::Index>(b));
+      class0[forward] += k == 0;
+      count[forward] += 1;
+      z_dir.emplace_back(encoder.means()(k, static_cast<Eigen::Index>(b)), forward);
+    }
+    std::sort(z_dir.begin(), z_dir.end());
+    double forward_below = 0, total_forward = count[1], best = 0.5;
+    const double n = static_cast<double>(z_dir.size());
+    for (size_t i = 0; i <= z_dir.size(); ++i) {
+      const double acc = (static_cast<double>(i) - forward_below + total_forward - forward_below) / n;
+      best = std::max({best, acc, 1.0 - acc});
+      if (i < z_dir.size()) forward_below += z_dir[i].second;
+    }
+    const double back0 = class0[0] / count[0], fwd0 = class0[1] / count[1];
+    separated += std::abs(back0 - fwd0) >= 0.8;
+    std::printf("seed %d: %d ELBO steps, reward loss %.3f; class 0 backward %.0f %%, forward "
+                "%.0f %%; z threshold accuracy %.2f\n",
+                seed, stats.steps, stats.reward_loss, 100 * back0, 100 * fwd0, best);
+  }
+  std::printf("classes take one direction each (>= 80 points apart) in %d of 8 seeds\n",
+              separated);
 }
 
 }  // namespace
