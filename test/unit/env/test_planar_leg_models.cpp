@@ -1,19 +1,17 @@
-// Proves that models/walker2d.xml (MJCF, what the simulator runs) and
-// models/walker2d.urdf (robot_description, tf, joint limits) describe the same robot,
-// and that the MJCF holds the walker2d facts of docs/model_facts.md. The fact tables
-// below are literal copies of that document on purpose (capsules in world coordinates
-// of the standing pose, angles in degrees): a wrong edit to the MJCF must fail here,
-// not be mirrored.
+// Proves that models/hopper.xml and models/walker2d.xml (MJCF, what the simulator runs)
+// and their URDF (robot_description, tf, joint limits) describe the same robot, and that
+// each MJCF holds its facts of docs/model_facts.md (the hopper: walker2d's right leg
+// with its own foot, joint defaults and gear). The fact tables below are literal copies
+// of that document on purpose (capsules in world coordinates of the standing pose,
+// angles in degrees): a wrong edit to an MJCF must fail here, not be mirrored. The two
+// robots share every check, so one test suite runs over both fact sets.
+#include <vector>
+
 #include "model_agreement.h"
 
 namespace {
 
 using namespace model_agreement;
-
-const Models& models() {
-  static const Models loaded("walker2d");
-  return loaded;
-}
 
 // ----------------------------------------------------------- model_facts.md
 struct CapsuleFact {
@@ -24,17 +22,6 @@ struct CapsuleFact {
   double friction;
 };
 
-constexpr CapsuleFact kCapsules[] = {
-    {"torso", 0.05, {0, 0, 1.45}, {0, 0, 1.05}, 0.9},
-    {"thigh", 0.05, {0, 0, 1.05}, {0, 0, 0.6}, 0.9},
-    {"leg", 0.04, {0, 0, 0.6}, {0, 0, 0.1}, 0.9},
-    {"foot", 0.06, {0, 0, 0.1}, {0.2, 0, 0.1}, 0.9},
-    // The left leg mirrors the right (same plane); its foot has friction 1.9.
-    {"thigh_left", 0.05, {0, 0, 1.05}, {0, 0, 0.6}, 0.9},
-    {"leg_left", 0.04, {0, 0, 0.6}, {0, 0, 0.1}, 0.9},
-    {"foot_left", 0.06, {0, 0, 0.1}, {0.2, 0, 0.1}, 1.9},
-};
-
 struct JointFact {
   const char* name;
   double lower_deg;
@@ -42,32 +29,79 @@ struct JointFact {
   Vec3 anchor;  // world position at qpos0: where the two capsules meet
 };
 
-constexpr JointFact kJoints[] = {
-    {"thigh_joint", -150, 0, {0, 0, 1.05}},     {"leg_joint", -150, 0, {0, 0, 0.6}},
-    {"foot_joint", -45, 45, {0, 0, 0.1}},       {"thigh_left_joint", -150, 0, {0, 0, 1.05}},
-    {"leg_left_joint", -150, 0, {0, 0, 0.6}},   {"foot_left_joint", -45, 45, {0, 0, 0.1}},
+struct LegRobotFacts {
+  const char* robot;  // models/<robot>.xml and .urdf
+  int nq, nu, nbody, ngeom;
+  std::vector<CapsuleFact> capsules;
+  std::vector<JointFact> joints;  // in motor order
+  double gear, armature, damping;
+  size_t urdf_links, urdf_joints;
 };
 
-constexpr double kGear = 100.0;
-constexpr double kArmature = 0.01;
-constexpr double kDamping = 0.1;
-constexpr double kDensity = 1000.0;
+const double kDensity = 1000.0;
+
+const LegRobotFacts kHopper{
+    "hopper", 6, 3, 5, 5,
+    {
+        {"torso", 0.05, {0, 0, 1.45}, {0, 0, 1.05}, 0.9},
+        {"thigh", 0.05, {0, 0, 1.05}, {0, 0, 0.6}, 0.9},
+        {"leg", 0.04, {0, 0, 0.6}, {0, 0, 0.1}, 0.9},
+        {"foot", 0.06, {-0.13, 0, 0.1}, {0.26, 0, 0.1}, 2.0},
+    },
+    {
+        {"thigh_joint", -150, 0, {0, 0, 1.05}},
+        {"leg_joint", -150, 0, {0, 0, 0.6}},
+        {"foot_joint", -45, 45, {0, 0, 0.1}},
+    },
+    200.0, 1.0, 1.0, 4, 3};
+
+const LegRobotFacts kWalker2d{
+    "walker2d", 9, 6, 8, 8,
+    {
+        {"torso", 0.05, {0, 0, 1.45}, {0, 0, 1.05}, 0.9},
+        {"thigh", 0.05, {0, 0, 1.05}, {0, 0, 0.6}, 0.9},
+        {"leg", 0.04, {0, 0, 0.6}, {0, 0, 0.1}, 0.9},
+        {"foot", 0.06, {0, 0, 0.1}, {0.2, 0, 0.1}, 0.9},
+        // The left leg mirrors the right (same plane); its foot has friction 1.9.
+        {"thigh_left", 0.05, {0, 0, 1.05}, {0, 0, 0.6}, 0.9},
+        {"leg_left", 0.04, {0, 0, 0.6}, {0, 0, 0.1}, 0.9},
+        {"foot_left", 0.06, {0, 0, 0.1}, {0.2, 0, 0.1}, 1.9},
+    },
+    {
+        {"thigh_joint", -150, 0, {0, 0, 1.05}},
+        {"leg_joint", -150, 0, {0, 0, 0.6}},
+        {"foot_joint", -45, 45, {0, 0, 0.1}},
+        {"thigh_left_joint", -150, 0, {0, 0, 1.05}},
+        {"leg_left_joint", -150, 0, {0, 0, 0.6}},
+        {"foot_left_joint", -45, 45, {0, 0, 0.1}},
+    },
+    100.0, 0.01, 0.1, 7, 6};
+
+class LegModel : public ::testing::TestWithParam<const LegRobotFacts*> {
+ protected:
+  const LegRobotFacts& facts() const { return *GetParam(); }
+  // Loaded once per robot for the whole suite.
+  const Models& models() const {
+    static const Models hopper("hopper"), walker2d("walker2d");
+    return &facts() == &kHopper ? hopper : walker2d;
+  }
+};
 
 // ----------------------------------------------------------- MJCF vs model_facts.md
-TEST(Walker2dModel, MjcfSimulationOptionsMatchFacts) {
+TEST_P(LegModel, MjcfSimulationOptionsMatchFacts) {
   ASSERT_NO_FATAL_FAILURE(expectLoaded(models()));
   const mjModel* m = models().mj;
   EXPECT_NEAR(m->opt.timestep, 0.002, kExact) << "MJCF timestep";
   EXPECT_EQ(m->opt.integrator, mjINT_RK4) << "MJCF integrator must be RK4";
   EXPECT_NEAR(m->opt.gravity[2], -9.81, kExact) << "MJCF gravity z";
-  EXPECT_EQ(m->nq, 9) << "MJCF nq (rootx, rootz, rooty + 6 hinges)";
-  EXPECT_EQ(m->nv, 9) << "MJCF nv";
-  EXPECT_EQ(m->nu, 6) << "MJCF actuator count";
-  EXPECT_EQ(m->nbody, 8) << "MJCF body count (world + 7)";
-  EXPECT_EQ(m->ngeom, 8) << "MJCF geom count (floor + 7 capsules)";
+  EXPECT_EQ(m->nq, facts().nq) << "MJCF nq (rootx, rootz, rooty + hinges)";
+  EXPECT_EQ(m->nv, facts().nq) << "MJCF nv";
+  EXPECT_EQ(m->nu, facts().nu) << "MJCF actuator count";
+  EXPECT_EQ(m->nbody, facts().nbody) << "MJCF body count (world + capsule bodies)";
+  EXPECT_EQ(m->ngeom, facts().ngeom) << "MJCF geom count (floor + capsules)";
 }
 
-TEST(Walker2dModel, MjcfRootJointsArePlanarPassiveAndReadHeightAndAngle) {
+TEST_P(LegModel, MjcfRootJointsArePlanarPassiveAndReadHeightAndAngle) {
   ASSERT_NO_FATAL_FAILURE(expectLoaded(models()));
   const mjModel* m = models().mj;
   expectPassiveRootJoints(m, {"rootx", "rootz", "rooty"});
@@ -94,11 +128,11 @@ TEST(Walker2dModel, MjcfRootJointsArePlanarPassiveAndReadHeightAndAngle) {
   mj_deleteData(d);
 }
 
-TEST(Walker2dModel, MjcfCapsulesMatchFactTable) {
+TEST_P(LegModel, MjcfCapsulesMatchFactTable) {
   ASSERT_NO_FATAL_FAILURE(expectLoaded(models()));
   const mjModel* m = models().mj;
   mjData* d = referencePose(m);
-  for (const auto& fact : kCapsules) {
+  for (const auto& fact : facts().capsules) {
     const int g = mj_name2id(m, mjOBJ_GEOM, fact.geom);
     ASSERT_GE(g, 0) << "MJCF has no geom " << fact.geom;
     EXPECT_EQ(m->geom_type[g], mjGEOM_CAPSULE) << fact.geom;
@@ -115,12 +149,12 @@ TEST(Walker2dModel, MjcfCapsulesMatchFactTable) {
   expectFloorOnlyCollisions(m);
 }
 
-TEST(Walker2dModel, MjcfLegJointsMatchFactTable) {
+TEST_P(LegModel, MjcfLegJointsMatchFactTable) {
   ASSERT_NO_FATAL_FAILURE(expectLoaded(models()));
   const mjModel* m = models().mj;
   mjData* d = referencePose(m);
   int a = 0;
-  for (const auto& fact : kJoints) {
+  for (const auto& fact : facts().joints) {
     const int j = jointId(m, fact.name);
     ASSERT_GE(j, 0) << "MJCF has no joint " << fact.name;
     const int dof = m->jnt_dofadr[j];
@@ -130,19 +164,20 @@ TEST(Walker2dModel, MjcfLegJointsMatchFactTable) {
     EXPECT_EQ(m->jnt_limited[j], 1) << fact.name;
     EXPECT_NEAR(m->jnt_range[2 * j], degrees(fact.lower_deg), kExact) << fact.name << " lower";
     EXPECT_NEAR(m->jnt_range[2 * j + 1], degrees(fact.upper_deg), kExact) << fact.name << " upper";
-    EXPECT_NEAR(m->dof_armature[dof], kArmature, kExact) << fact.name << " armature";
-    EXPECT_NEAR(m->dof_damping[dof], kDamping, kExact) << fact.name << " damping";
+    EXPECT_NEAR(m->dof_armature[dof], facts().armature, kExact) << fact.name << " armature";
+    EXPECT_NEAR(m->dof_damping[dof], facts().damping, kExact) << fact.name << " damping";
     EXPECT_LT(distance(toVec3(d->xanchor + 3 * j), fact.anchor), kExact)
         << fact.name << " anchor " << vecString(toVec3(d->xanchor + 3 * j));
     // Motors in the order of the fact table (the robot class relies on it).
     EXPECT_EQ(m->actuator_trnid[2 * a], j) << "motor " << a << " must drive " << fact.name;
-    EXPECT_NEAR(m->actuator_gear[kGearStride * a], kGear, kExact) << "motor " << fact.name << " gear";
+    EXPECT_NEAR(m->actuator_gear[kGearStride * a], facts().gear, kExact)
+        << "motor " << fact.name << " gear";
     ++a;
   }
   mj_deleteData(d);
 }
 
-TEST(Walker2dModel, NegativeLegAnglesSwingBackwards) {
+TEST_P(LegModel, NegativeLegAnglesSwingBackwards) {
   // Our sign convention (hinges about -y): with the knee at -90 degrees the foot is
   // behind the knee, as a walker facing +x bends it.
   ASSERT_NO_FATAL_FAILURE(expectLoaded(models()));
@@ -157,31 +192,34 @@ TEST(Walker2dModel, NegativeLegAnglesSwingBackwards) {
 }
 
 // ----------------------------------------------------------- URDF vs MJCF
-TEST(Walker2dModel, UrdfTreeMatchesMjcfBodies) {
+TEST_P(LegModel, UrdfTreeMatchesMjcfBodies) {
   ASSERT_NO_FATAL_FAILURE(expectLoaded(models()));
   expectUrdfTreeMatchesBodies(models().mj, *models().urdf);
-  EXPECT_EQ(models().urdf->links_.size(), 7u);
-  EXPECT_EQ(models().urdf->joints_.size(), 6u);
+  EXPECT_EQ(models().urdf->links_.size(), facts().urdf_links);
+  EXPECT_EQ(models().urdf->joints_.size(), facts().urdf_joints);
 }
 
-TEST(Walker2dModel, ActuatedJointsAreExactlyTheUrdfMovableJoints) {
+TEST_P(LegModel, ActuatedJointsAreExactlyTheUrdfMovableJoints) {
   ASSERT_NO_FATAL_FAILURE(expectLoaded(models()));
   expectActuatedJointsAreUrdfMovableJoints(models().mj, *models().urdf);
 }
 
-TEST(Walker2dModel, JointsAgree) {
+TEST_P(LegModel, JointsAgree) {
   ASSERT_NO_FATAL_FAILURE(expectLoaded(models()));
   expectJointsAgree(models().mj, *models().urdf);
 }
 
-TEST(Walker2dModel, LinkInertialsAgree) {
+TEST_P(LegModel, LinkInertialsAgree) {
   ASSERT_NO_FATAL_FAILURE(expectLoaded(models()));
   expectInertialsAgree(models().mj, *models().urdf);
 }
 
-TEST(Walker2dModel, LinkGeometryMatchesMjcfCapsules) {
+TEST_P(LegModel, LinkGeometryMatchesMjcfCapsules) {
   ASSERT_NO_FATAL_FAILURE(expectLoaded(models()));
   expectGeometryAgrees(models().mj, *models().urdf);
 }
+
+INSTANTIATE_TEST_SUITE_P(Robots, LegModel, ::testing::Values(&kHopper, &kWalker2d),
+                         [](const auto& info) { return std::string(info.param->robot); });
 
 }  // namespace
