@@ -1,7 +1,8 @@
 // Shared checks that an MJCF model (what the simulator runs) and its URDF twin (what
 // robot_state_publisher, tf and the joint limits use) describe the same robot. Used by
-// test_{walker2d,hopper,ant}_model.cpp; each of those also checks its MJCF against the
-// model_facts.md numbers, written out literally there.
+// test_planar_leg_models.cpp (hopper, walker2d), test_ant_model.cpp and
+// test_model_agreement.cpp (half-cheetah); each of those also checks its MJCF against
+// the model_facts.md numbers, written out literally there.
 //
 // Conventions the checks expect of both files (as the half-cheetah pair has them):
 // - the MJCF body moved by the root joints (planar slides/hinge or a free joint) is the

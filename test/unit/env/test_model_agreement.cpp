@@ -9,12 +9,11 @@
 
 #include <array>
 #include <cmath>
-#include <iterator>
-#include <map>
-#include <memory>
 #include <set>
 #include <string>
 #include <vector>
+
+#include "model_agreement.h"
 
 #ifndef CEMRL_PACKAGE_DIR
 #error "CEMRL_PACKAGE_DIR must be defined (string literal: the package root)"
@@ -22,15 +21,8 @@
 
 namespace {
 
-using Vec3 = std::array<double, 3>;
-using Mat3 = std::array<double, 9>;  // row-major
-
-constexpr double kExact = 1e-9;      // numbers that are copied verbatim
-constexpr double kComTol = 1e-6;     // centre of mass (printed with 12 digits)
-constexpr double kInertiaTol = 1e-9;
-constexpr double kSphereTol = 1e-8;  // capsule end spheres (printed with 9 decimals)
-constexpr double kPi = 3.14159265358979323846;
-constexpr int kGearStride = 6;   // mjModel::actuator_gear is nu x 6 (no macro in 2.2.2)
+// Vectors, tolerances and the checks every robot shares.
+using namespace model_agreement;
 
 const std::string kMjcfPath = std::string(CEMRL_PACKAGE_DIR) + "/models/half_cheetah.xml";
 const std::string kUrdfPath = std::string(CEMRL_PACKAGE_DIR) + "/models/half_cheetah.urdf";
@@ -100,116 +92,6 @@ constexpr int kUrdfJointCount = 6;
 // The MJCF torso body is the URDF root link; all other names are shared.
 std::string urdfLinkName(const std::string& mjcf_body) {
   return mjcf_body == "torso" ? "base_link" : mjcf_body;
-}
-
-Vec3 toVec3(const urdf::Vector3& v) { return {v.x, v.y, v.z}; }
-
-Vec3 toVec3(const mjtNum* v) { return {v[0], v[1], v[2]}; }
-
-double distance(const Vec3& a, const Vec3& b) {
-  return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
-                   (a[2] - b[2]) * (a[2] - b[2]));
-}
-
-double norm(const Vec3& a) { return std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]); }
-
-Vec3 cross(const Vec3& a, const Vec3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-
-// Rotation matrix of a unit quaternion (w, x, y, z), independent of either library.
-Mat3 quatToMat(double w, double x, double y, double z) {
-  return {1 - 2 * (y * y + z * z), 2 * (x * y - w * z),     2 * (x * z + w * y),
-          2 * (x * y + w * z),     1 - 2 * (x * x + z * z), 2 * (y * z - w * x),
-          2 * (x * z - w * y),     2 * (y * z + w * x),     1 - 2 * (x * x + y * y)};
-}
-
-Mat3 toMat(const urdf::Rotation& r) { return quatToMat(r.w, r.x, r.y, r.z); }
-
-Mat3 mjQuatToMat(const mjtNum* q) { return quatToMat(q[0], q[1], q[2], q[3]); }
-
-Vec3 column(const Mat3& m, int c) { return {m[c], m[3 + c], m[6 + c]}; }
-
-// R * diag(d) * R^T.
-Mat3 rotateDiagonal(const Mat3& r, const Vec3& d) {
-  Mat3 out{};
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) {
-      for (int k = 0; k < 3; ++k) out[3 * i + j] += r[3 * i + k] * d[k] * r[3 * j + k];
-    }
-  }
-  return out;
-}
-
-// R * A * R^T.
-Mat3 rotateTensor(const Mat3& r, const Mat3& a) {
-  Mat3 out{};
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) {
-      for (int k = 0; k < 3; ++k) {
-        for (int l = 0; l < 3; ++l) out[3 * i + j] += r[3 * i + k] * a[3 * k + l] * r[3 * j + l];
-      }
-    }
-  }
-  return out;
-}
-
-bool isIdentity(const urdf::Rotation& r) {
-  return std::abs(std::abs(r.w) - 1.0) < kExact && std::abs(r.x) < kExact &&
-         std::abs(r.y) < kExact && std::abs(r.z) < kExact;
-}
-
-std::string vecString(const Vec3& v) {
-  return "(" + std::to_string(v[0]) + ", " + std::to_string(v[1]) + ", " +
-         std::to_string(v[2]) + ")";
-}
-
-// What a URDF <visual> or <collision> array says about one MJCF capsule.
-struct CapsuleMatch {
-  int cylinders = 0;      // cylinders centred on the capsule centre
-  bool cylinder_ok = false;
-  int end_spheres = 0;    // spheres at the capsule's two end points
-  std::string detail;
-};
-
-// Searches the elements (urdf::Visual or urdf::Collision) of one link for the
-// cylinder + two spheres that stand for an MJCF capsule.
-template <typename Element>
-CapsuleMatch matchCapsule(const std::vector<std::shared_ptr<Element>>& elements,
-                          const Vec3& centre, const Vec3& axis, double half_length,
-                          double radius) {
-  CapsuleMatch match;
-  const Vec3 end_a = {centre[0] + half_length * axis[0], centre[1] + half_length * axis[1],
-                      centre[2] + half_length * axis[2]};
-  const Vec3 end_b = {centre[0] - half_length * axis[0], centre[1] - half_length * axis[1],
-                      centre[2] - half_length * axis[2]};
-  bool found_a = false;
-  bool found_b = false;
-  for (const auto& element : elements) {
-    if (!element || !element->geometry) continue;
-    const Vec3 pos = toVec3(element->origin.position);
-    if (element->geometry->type == urdf::Geometry::CYLINDER &&
-        distance(pos, centre) < kExact) {
-      ++match.cylinders;
-      const auto cylinder = std::static_pointer_cast<urdf::Cylinder>(element->geometry);
-      const Vec3 cyl_axis = column(toMat(element->origin.rotation), 2);
-      const double misalignment = norm(cross(cyl_axis, axis));  // capsules are symmetric
-      match.cylinder_ok = std::abs(cylinder->radius - radius) < kExact &&
-                          std::abs(cylinder->length - 2.0 * half_length) < kExact &&
-                          misalignment < kExact;
-      match.detail = "cylinder radius " + std::to_string(cylinder->radius) + " length " +
-                     std::to_string(cylinder->length) + " axis " + vecString(cyl_axis) +
-                     ", expected radius " + std::to_string(radius) + " length " +
-                     std::to_string(2.0 * half_length) + " axis +/-" + vecString(axis);
-    } else if (element->geometry->type == urdf::Geometry::SPHERE) {
-      const auto sphere = std::static_pointer_cast<urdf::Sphere>(element->geometry);
-      if (std::abs(sphere->radius - radius) > kExact) continue;
-      if (!found_a && distance(pos, end_a) < kSphereTol) found_a = true;
-      else if (!found_b && distance(pos, end_b) < kSphereTol) found_b = true;
-    }
-  }
-  match.end_spheres = (found_a ? 1 : 0) + (found_b ? 1 : 0);
-  return match;
 }
 
 // ----------------------------------------------------------- fixture
@@ -423,151 +305,42 @@ TEST_F(HalfCheetahModels, UrdfHasSevenLinksAndSixRevoluteJoints) {
 }
 
 // ----------------------------------------------------------- URDF vs MJCF
+// The checks every robot shares (model_agreement.h), plus the cheetah's own counts.
+TEST_F(HalfCheetahModels, UrdfTreeMatchesMjcfBodies) {
+  model_agreement::expectUrdfTreeMatchesBodies(mj_model_, *urdf_model_);
+}
+
 TEST_F(HalfCheetahModels, ActuatedJointsAreExactlyTheUrdfJoints) {
-  std::set<std::string> actuated;
-  for (int a = 0; a < mj_model_->nu; ++a) {
-    ASSERT_EQ(mj_model_->actuator_trntype[a], mjTRN_JOINT) << "MJCF actuator " << a;
-    const char* name = mj_id2name(mj_model_, mjOBJ_JOINT, mj_model_->actuator_trnid[2 * a]);
-    ASSERT_NE(name, nullptr) << "MJCF actuator " << a << " drives an unnamed joint";
-    actuated.insert(name);
-  }
-  std::set<std::string> movable;
-  for (const auto& entry : urdf_model_->joints_) {
-    if (entry.second->type != urdf::Joint::FIXED) movable.insert(entry.first);
-  }
-  EXPECT_EQ(actuated, movable) << "MJCF actuated joints and URDF movable joints differ";
-  EXPECT_EQ(static_cast<int>(actuated.size()), kUrdfJointCount) << "actuated joint count";
+  model_agreement::expectActuatedJointsAreUrdfMovableJoints(mj_model_, *urdf_model_);
+  EXPECT_EQ(mj_model_->nu, kUrdfJointCount) << "actuated joint count";
 }
 
 TEST_F(HalfCheetahModels, JointsAgree) {
-  const mjModel* m = mj_model_;
-  for (int a = 0; a < m->nu; ++a) {
-    const int trn = m->actuator_trnid[2 * a];
-    const char* trn_name = mj_id2name(m, mjOBJ_JOINT, trn);
-    ASSERT_NE(trn_name, nullptr) << "MJCF actuator " << a << " drives an unnamed joint";
-    const std::string name = trn_name;
-    const int j = jointId(name);  // by name, as the rest of the stack looks joints up
-    ASSERT_EQ(j, trn) << "joint " << name;
-    const int child = m->jnt_bodyid[j];
-    const int parent = m->body_parentid[child];
-    const int dof = m->jnt_dofadr[j];
-
-    const auto joint = urdf_model_->getJoint(name);
-    ASSERT_TRUE(joint) << "URDF has no joint " << name;
-    EXPECT_EQ(joint->type, urdf::Joint::REVOLUTE) << "joint " << name << " must be revolute";
-    EXPECT_LT(distance(toVec3(joint->axis), toVec3(m->jnt_axis + 3 * j)), kExact)
-        << "joint " << name << " axis: URDF " << vecString(toVec3(joint->axis)) << ", MJCF "
-        << vecString(toVec3(m->jnt_axis + 3 * j));
-    EXPECT_EQ(joint->parent_link_name, urdfLinkName(bodyName(parent)))
-        << "joint " << name << " parent link";
-    EXPECT_EQ(joint->child_link_name, urdfLinkName(bodyName(child))) << "joint " << name << " child link";
-    const Vec3 origin = toVec3(joint->parent_to_joint_origin_transform.position);
-    EXPECT_LT(distance(origin, toVec3(m->body_pos + 3 * child)), kExact)
-        << "joint " << name << " origin xyz " << vecString(origin) << ", MJCF body pos "
-        << vecString(toVec3(m->body_pos + 3 * child));
-    EXPECT_TRUE(isIdentity(joint->parent_to_joint_origin_transform.rotation))
-        << "joint " << name << " origin must not be rotated (MJCF bodies are not)";
-    EXPECT_NEAR(m->body_quat[4 * child], 1.0, kExact) << "MJCF body of joint " << name << " is rotated";
-
-    ASSERT_TRUE(joint->limits) << "joint " << name << " has no <limit>";
-    ASSERT_EQ(m->jnt_limited[j], 1) << "MJCF joint " << name << " is not limited";
-    EXPECT_NEAR(joint->limits->lower, m->jnt_range[2 * j], kExact) << "joint " << name << " lower limit";
-    EXPECT_NEAR(joint->limits->upper, m->jnt_range[2 * j + 1], kExact) << "joint " << name << " upper limit";
-    EXPECT_NEAR(joint->limits->effort, m->actuator_gear[kGearStride * a], kExact)
-        << "joint " << name << " effort limit must equal the motor gear";
-    EXPECT_GT(joint->limits->velocity, 0.0) << "joint " << name << " velocity limit";
-
-    ASSERT_TRUE(joint->dynamics) << "joint " << name << " has no <dynamics>";
-    EXPECT_NEAR(joint->dynamics->damping, m->dof_damping[dof], kExact) << "joint " << name << " damping";
+  model_agreement::expectJointsAgree(mj_model_, *urdf_model_);
+  for (int a = 0; a < mj_model_->nu; ++a) {
+    // By name, as the rest of the stack looks joints up.
+    const char* name = mj_id2name(mj_model_, mjOBJ_JOINT, mj_model_->actuator_trnid[2 * a]);
+    ASSERT_NE(name, nullptr);
+    EXPECT_EQ(jointId(name), mj_model_->actuator_trnid[2 * a]) << "joint " << name;
   }
 }
 
 TEST_F(HalfCheetahModels, LinkInertialsAgree) {
-  const mjModel* m = mj_model_;
+  model_agreement::expectInertialsAgree(mj_model_, *urdf_model_);
   double urdf_mass_sum = 0.0;
-  for (int b = 1; b < m->nbody; ++b) {  // body 0 is the world
-    const std::string link_name = urdfLinkName(bodyName(b));
-    const auto link = urdf_model_->getLink(link_name);
-    ASSERT_TRUE(link) << "URDF has no link " << link_name << " for MJCF body " << bodyName(b);
-    ASSERT_TRUE(link->inertial) << "link " << link_name << " has no <inertial>";
-    const auto& inertial = *link->inertial;
-    urdf_mass_sum += inertial.mass;
-    EXPECT_NEAR(inertial.mass, m->body_mass[b], kExact) << "link " << link_name << " mass";
-
-    const Vec3 com = toVec3(inertial.origin.position);
-    EXPECT_LT(distance(com, toVec3(m->body_ipos + 3 * b)), kComTol)
-        << "link " << link_name << " centre of mass " << vecString(com) << ", MJCF body_ipos "
-        << vecString(toVec3(m->body_ipos + 3 * b));
-
-    // Both tensors about the centre of mass, expressed in the link/body frame.
-    const Mat3 urdf_local = {inertial.ixx, inertial.ixy, inertial.ixz,
-                             inertial.ixy, inertial.iyy, inertial.iyz,
-                             inertial.ixz, inertial.iyz, inertial.izz};
-    const Mat3 urdf_tensor = rotateTensor(toMat(inertial.origin.rotation), urdf_local);
-    const Mat3 mj_tensor =
-        rotateDiagonal(mjQuatToMat(m->body_iquat + 4 * b), toVec3(m->body_inertia + 3 * b));
-    const char* labels[9] = {"xx", "xy", "xz", "yx", "yy", "yz", "zx", "zy", "zz"};
-    for (int k = 0; k < 9; ++k) {
-      EXPECT_NEAR(urdf_tensor[k], mj_tensor[k], kInertiaTol)
-          << "link " << link_name << " inertia I" << labels[k];
-    }
+  for (const auto& entry : urdf_model_->links_) {
+    if (entry.second->inertial) urdf_mass_sum += entry.second->inertial->mass;
   }
   EXPECT_NEAR(urdf_mass_sum, kTotalMass, 1e-6) << "URDF total mass";
 }
 
 TEST_F(HalfCheetahModels, LinkGeometryMatchesMjcfCapsules) {
-  const mjModel* m = mj_model_;
-  std::map<std::string, int> capsules_per_link;
-  for (int g = 0; g < m->ngeom; ++g) {
-    const int b = m->geom_bodyid[g];
-    if (b == 0) continue;  // the floor
-    const char* geom_name = mj_id2name(m, mjOBJ_GEOM, g);
-    const std::string label = std::string("geom ") + (geom_name ? geom_name : "?");
-    ASSERT_EQ(m->geom_type[g], mjGEOM_CAPSULE) << label << " is not a capsule";
-    const std::string link_name = urdfLinkName(bodyName(b));
-    const auto link = urdf_model_->getLink(link_name);
-    ASSERT_TRUE(link) << "URDF has no link " << link_name << " for " << label;
-    ++capsules_per_link[link_name];
-
-    const Vec3 centre = toVec3(m->geom_pos + 3 * g);
-    const Vec3 axis = column(mjQuatToMat(m->geom_quat + 4 * g), 2);
-    const double radius = m->geom_size[3 * g];
-    const double half_length = m->geom_size[3 * g + 1];
-
-    const CapsuleMatch collision =
-        matchCapsule(link->collision_array, centre, axis, half_length, radius);
-    EXPECT_EQ(collision.cylinders, 1)
-        << "link " << link_name << ": " << label << " needs one collision cylinder at "
-        << vecString(centre);
-    EXPECT_TRUE(collision.cylinder_ok) << "link " << link_name << ": " << label
-                                       << " collision " << collision.detail;
-    EXPECT_EQ(collision.end_spheres, 2)
-        << "link " << link_name << ": " << label << " needs collision spheres at both ends";
-
-    const CapsuleMatch visual = matchCapsule(link->visual_array, centre, axis, half_length, radius);
-    EXPECT_EQ(visual.cylinders, 1)
-        << "link " << link_name << ": " << label << " needs one visual cylinder at " << vecString(centre);
-    EXPECT_TRUE(visual.cylinder_ok) << "link " << link_name << ": " << label << " visual "
-                                    << visual.detail;
-    EXPECT_EQ(visual.end_spheres, 2)
-        << "link " << link_name << ": " << label << " needs visual spheres at both ends";
-  }
-  // No extra cylinders in the URDF: one per MJCF capsule, and three shapes per capsule.
-  for (const auto& entry : urdf_model_->links_) {
-    int cylinders = 0;
-    for (const auto& collision : entry.second->collision_array) {
-      if (collision && collision->geometry &&
-          collision->geometry->type == urdf::Geometry::CYLINDER) {
-        ++cylinders;
-      }
+  for (int g = 0; g < mj_model_->ngeom; ++g) {
+    if (mj_model_->geom_bodyid[g] != 0) {
+      EXPECT_EQ(mj_model_->geom_type[g], mjGEOM_CAPSULE) << "the cheetah's geoms are capsules";
     }
-    EXPECT_EQ(cylinders, capsules_per_link[entry.first])
-        << "link " << entry.first << " collision cylinder count";
-    EXPECT_EQ(entry.second->collision_array.size(), 3u * capsules_per_link[entry.first])
-        << "link " << entry.first << " collision element count";
-    EXPECT_EQ(entry.second->visual_array.size(), 3u * capsules_per_link[entry.first])
-        << "link " << entry.first << " visual element count";
   }
+  model_agreement::expectGeometryAgrees(mj_model_, *urdf_model_);
 }
 
 }  // namespace
