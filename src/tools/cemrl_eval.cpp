@@ -14,6 +14,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "guarded_main.h"
+
 #include "cemrl/train/evaluator.h"
 #include "cemrl/train/few_shot_evaluator.h"
 
@@ -156,14 +158,5 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  // Setting up the options can throw too (bad_alloc, CLI11's own errors): nothing may
-  // escape main, where it would end the program without a message.
-  try {
-    return run(argc, argv);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "cemrl_eval: %s\n", e.what());
-  } catch (...) {
-    std::fprintf(stderr, "cemrl_eval: unknown error\n");
-  }
-  return 1;
+  return cemrl::tools::guardedMain("cemrl_eval", run, argc, argv);
 }
