@@ -13,6 +13,7 @@
 #include "cemrl/env/environment.h"
 #include "cemrl/io/config_reader.h"
 #include "cemrl/train/cemrl_config.h"
+#include "robot_env_checks.h"
 
 namespace cemrl {
 namespace {
@@ -21,9 +22,7 @@ constexpr int kObs = 30;
 constexpr int kAct = 8;
 constexpr double kDt = 0.05;
 
-EnvConfig shipped(const std::string& name) {
-  return EnvConfig::fromYaml(loadYamlFile(packageDir() + "/config/" + name + ".yaml")["env"]);
-}
+using robot_env_checks::shipped;
 
 EnvConfig testConfig(const std::string& name = "ant_non_stationary_vel") {
   EnvConfig c = shipped(name);
@@ -236,13 +235,7 @@ TEST(AntEnv, HealthyRangeBoundsAreInclusive) {
 }
 
 TEST(AntEnv, TimeTriggerChangesTheTask) {
-  EnvConfig c = testConfig();
-  c.trigger.mode = TriggerMode::Time;
-  c.trigger.min_interval_steps = c.trigger.max_interval_steps = 5;
-  Environment env(c);
-  const Task first = env.reset(4).task;
-  for (int k = 1; k <= 5; ++k) EXPECT_EQ(env.step(Eigen::VectorXd::Zero(kAct)).task, first);
-  EXPECT_NE(env.step(Eigen::VectorXd::Zero(kAct)).task.params[0], first.params[0]);
+  robot_env_checks::expectTimeTriggerChangesTheTask(testConfig(), 5);
 }
 
 TEST(AntEnv, LocationTriggerFlipsTheDirectionAtLandmarks) {
@@ -262,49 +255,12 @@ TEST(AntEnv, LocationTriggerFlipsTheDirectionAtLandmarks) {
 }
 
 TEST(AntEnv, SameSeedSameTransitions) {
-  EnvConfig c = testConfig();
-  c.trigger.mode = TriggerMode::Time;
-  c.trigger.min_interval_steps = 3;
-  c.trigger.max_interval_steps = 7;
-  Environment a(c), b(c);
-  EXPECT_EQ(a.reset(9).next_state, b.reset(9).next_state);
-  for (int k = 0; !a.episodeOver(); ++k) {
-    const Transition& ta = a.step(testAction(k));
-    const Transition& tb = b.step(testAction(k));
-    ASSERT_EQ(ta.next_state, tb.next_state) << "step " << k;
-    ASSERT_EQ(ta.reward, tb.reward) << "step " << k;
-    ASSERT_EQ(ta.task, tb.task) << "step " << k;
-    ASSERT_EQ(ta.done, tb.done) << "step " << k;
-  }
-  EXPECT_TRUE(b.episodeOver());
-  const Eigen::VectorXd first_start = a.reset(1).next_state;
-  EXPECT_NE(first_start, a.reset(2).next_state) << "different seeds, different starts";
+  robot_env_checks::expectSameSeedSameTransitions(testConfig(), testAction);
 }
 
 TEST(AntEnv, RandomPolicyRunsAThousandStepsWithoutDiverging) {
   for (const char* name : {"ant_non_stationary_vel", "ant_non_stationary_dir"}) {
-    Environment env(shipped(name));
-    std::mt19937_64 rng(3);
-    std::uniform_real_distribution<double> u(-1.0, 1.0);
-    Eigen::VectorXd action(kAct);
-    int episodes = 1, terminals = 0;
-    env.reset(0);
-    const auto start = std::chrono::steady_clock::now();
-    for (int k = 0; k < 1000; ++k) {
-      for (int i = 0; i < kAct; ++i) action[i] = u(rng);
-      const Transition& t = env.step(action);
-      ASSERT_FALSE(t.diverged) << name << " step " << k;
-      ASSERT_TRUE(t.next_state.allFinite()) << name << " step " << k;
-      ASSERT_TRUE(std::isfinite(t.reward)) << name << " step " << k;
-      ASSERT_LT(t.next_state.cwiseAbs().maxCoeff(), 1e3) << name << " step " << k;
-      if (env.episodeOver()) {
-        terminals += t.done ? 1 : 0;
-        env.reset(episodes++);
-      }
-    }
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::printf("%s: 1000 random steps in %d episodes (%d ended unhealthy), %.0f steps/s\n", name,
-                episodes, terminals, 1000 / seconds);
+    robot_env_checks::randomPolicyTerminals(name);
   }
 }
 

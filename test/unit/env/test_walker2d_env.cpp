@@ -10,6 +10,7 @@
 
 #include "cemrl/env/environment.h"
 #include "cemrl/env/walker2d.h"
+#include "robot_env_checks.h"
 #include "cemrl/io/config_reader.h"
 #include "cemrl/train/cemrl_config.h"
 
@@ -20,9 +21,7 @@ constexpr int kObs = 20;
 constexpr int kAct = 6;
 constexpr double kDt = 0.008;
 
-EnvConfig shipped(const std::string& name) {
-  return EnvConfig::fromYaml(loadYamlFile(packageDir() + "/config/" + name + ".yaml")["env"]);
-}
+using robot_env_checks::shipped;
 
 // The non-stationary config with the trigger off and a short episode.
 EnvConfig testConfig() {
@@ -187,16 +186,7 @@ TEST(Walker2dEnv, WithoutControlTheWalkerFallsAndTheEpisodeEndsDone) {
 }
 
 TEST(Walker2dEnv, TimeTriggerChangesTheTask) {
-  EnvConfig c = testConfig();
-  c.trigger.mode = TriggerMode::Time;
-  c.trigger.min_interval_steps = c.trigger.max_interval_steps = 5;
-  Environment env(c);
-  const Task first = env.reset(4).task;
-  for (int k = 1; k <= 5; ++k) EXPECT_EQ(env.step(Eigen::VectorXd::Zero(kAct)).task, first) << "step " << k;
-  const Task second = env.step(Eigen::VectorXd::Zero(kAct)).task;
-  EXPECT_NE(second.params[0], first.params[0]) << "the task must change after 5 steps";
-  for (int k = 7; k <= 10; ++k) EXPECT_EQ(env.step(Eigen::VectorXd::Zero(kAct)).task, second);
-  EXPECT_NE(env.step(Eigen::VectorXd::Zero(kAct)).task.params[0], second.params[0]);
+  robot_env_checks::expectTimeTriggerChangesTheTask(testConfig(), 5);
 }
 
 TEST(Walker2dEnv, LocationTriggerChangesTheTaskAtLandmarks) {
@@ -223,51 +213,12 @@ TEST(Walker2dEnv, LocationTriggerChangesTheTaskAtLandmarks) {
 }
 
 TEST(Walker2dEnv, SameSeedSameTransitions) {
-  EnvConfig c = testConfig();
-  c.trigger.mode = TriggerMode::Time;
-  c.trigger.min_interval_steps = 3;
-  c.trigger.max_interval_steps = 7;
-  Environment a(c), b(c);
-  for (uint64_t seed : {11u, 12u}) {
-    EXPECT_EQ(a.reset(seed).next_state, b.reset(seed).next_state);
-    for (int k = 0; !a.episodeOver(); ++k) {
-      const Transition& ta = a.step(testAction(k));
-      const Transition& tb = b.step(testAction(k));
-      ASSERT_EQ(ta.next_state, tb.next_state) << "step " << k;
-      ASSERT_EQ(ta.reward, tb.reward) << "step " << k;
-      ASSERT_EQ(ta.task, tb.task) << "step " << k;
-      ASSERT_EQ(ta.done, tb.done) << "step " << k;
-      ASSERT_EQ(b.episodeOver(), a.episodeOver());
-    }
-  }
-  const Eigen::VectorXd first_start = a.reset(1).next_state;
-  EXPECT_NE(first_start, a.reset(2).next_state) << "different seeds, different starts";
+  robot_env_checks::expectSameSeedSameTransitions(testConfig(), testAction);
 }
 
 TEST(Walker2dEnv, RandomPolicyRunsAThousandStepsWithoutDiverging) {
-  Environment env(shipped("walker2d_non_stationary_vel"));
-  std::mt19937_64 rng(3);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  Eigen::VectorXd action(kAct);
-  int episodes = 1, terminals = 0;
-  env.reset(0);
-  const auto start = std::chrono::steady_clock::now();
-  for (int k = 0; k < 1000; ++k) {
-    for (int i = 0; i < kAct; ++i) action[i] = u(rng);
-    const Transition& t = env.step(action);
-    ASSERT_FALSE(t.diverged) << "step " << k;
-    ASSERT_TRUE(t.next_state.allFinite()) << "step " << k;
-    ASSERT_TRUE(std::isfinite(t.reward)) << "step " << k;
-    ASSERT_LT(t.next_state.cwiseAbs().maxCoeff(), 1e3) << "step " << k;
-    if (env.episodeOver()) {
-      terminals += t.done ? 1 : 0;
-      env.reset(episodes++);
-    }
-  }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::printf("walker2d: 1000 random steps in %d episodes (%d ended unhealthy), %.0f steps/s\n",
-              episodes, terminals, 1000 / seconds);
-  EXPECT_GT(terminals, 0) << "a random walker falls";
+  EXPECT_GT(robot_env_checks::randomPolicyTerminals("walker2d_non_stationary_vel"), 0)
+      << "a random walker falls";
 }
 
 void expectConfigError(const std::string& text, const std::string& mentions) {
