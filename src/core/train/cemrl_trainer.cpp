@@ -157,9 +157,11 @@ SacLosses CemrlTrainer::trainSac(int steps) {
       batch_.action.col(b) = buffer_->actions().col(s);
       batch_.reward(0, b) = buffer_->rewards()[s];
       batch_.next_obs.col(b) = buffer_->nextStates().col(s);
-      // The next state's z is the stored z of the next transition: what the policy
-      // would act on there (its own z at the episode's last stored step).
-      batch_.next_z.col(b) = buffer_->latents().col(buffer_->nextSlot(s));
+      // The next state's z: by default the stored z of the next transition, what the
+      // policy would act on there (its own z at the episode's last stored step); with
+      // train.next_z: same the transition's own.
+      batch_.next_z.col(b) = buffer_->latents().col(
+          config_.train.same_next_z ? s : buffer_->nextSlot(s));
       batch_.not_done(0, b) = buffer_->done(s) ? 0.0f : 1.0f;
     }
     // The policy and critics learn on the z they will act on.

@@ -70,6 +70,30 @@ TEST(CemrlTrainer, SameSeedSameWeights) {
   EXPECT_NE(allWeights(a.model()), allWeights(c.model()));
 }
 
+// train.next_z: same gives SAC's targets the transition's own z: the encoder learns the
+// same (the data of the first epoch does not depend on it), SAC does not.
+TEST(CemrlTrainer, NextZSameChangesOnlyWhatSacLearns) {
+  EXPECT_FALSE(CemrlConfig::fromText("").train.same_next_z);
+  EXPECT_THROW(CemrlConfig::fromText("train: {next_z: previous}\n"), std::invalid_argument);
+  std::string same_text = kTinyConfig;
+  const std::string key = "sac_batch_size: 32}";
+  same_text.replace(same_text.find(key), key.size(), "sac_batch_size: 32, next_z: same}");
+  CemrlConfig next = CemrlConfig::fromText(kTinyConfig), same = CemrlConfig::fromText(same_text);
+  ASSERT_TRUE(same.train.same_next_z);
+  next.train.epochs = same.train.epochs = 1;
+  CemrlTrainer a(next, freshDir("next_z_next"));
+  CemrlTrainer b(same, freshDir("next_z_same"));
+  a.run();
+  b.run();
+  auto flat = [](const nn::ParamList<float>& list) {
+    std::vector<float> out;
+    for (const auto& p : list) out.insert(out.end(), p.value, p.value + p.size());
+    return out;
+  };
+  EXPECT_EQ(flat(a.model().encoder().params()), flat(b.model().encoder().params()));
+  EXPECT_NE(allWeights(a.model()), allWeights(b.model()));
+}
+
 // sac.threads changes the speed only: a run with 2 gives the weights of a run with 1,
 // and a run may resume with other threads (the override is not part of the config).
 TEST(CemrlTrainer, UpdateThreadsChangeNoResult) {
