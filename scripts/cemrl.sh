@@ -5,8 +5,8 @@
 #                           the sanitizer build (non-zero on failure; CEMRL_SANITIZE=0
 #                           skips the sanitizer build, about 15 min on 2 cores)
 #   scripts/cemrl.sh build  install packages and build only
-#   scripts/cemrl.sh bench [CKPT]  build, run the benchmarks in bench/ (the full graph on
-#                           the shipped weights or on CKPT)
+#   scripts/cemrl.sh bench [CKPT]  build, run the benchmarks in bench/ (environment step,
+#                           matrix products, the full graph on the shipped weights or on CKPT)
 # The catkin workspace lives in $CEMRL_WS (default: .ws/ in the clone, ignored by git),
 # with src/cemrl_ros linked to this repository.
 set -euo pipefail
@@ -122,6 +122,7 @@ case "$cmd" in
   bench)
     install_packages; build; ros_env
     "$ws/devel/lib/cemrl_ros/env_step_bench"
+    "$ws/devel/lib/cemrl_ros/gemm_bench"
     roslaunch "$repo/bench/lockstep_bench.launch"
     # The full graph on the shipped weights, or on another model.ckpt given here: as
     # separate processes, then as nodelets in one manager.
