@@ -129,5 +129,5 @@ case "$cmd" in
     ckpt=$(realpath "${2:-$repo/weights/cheetah_non_stationary_vel/model.ckpt}")
     roslaunch "$repo/bench/graph_bench.launch" checkpoint:="$ckpt" count:=20000
     roslaunch "$repo/bench/graph_bench.launch" checkpoint:="$ckpt" count:=20000 nodelets:=true ;;
-  *) sed -n '2,10p' "$0"; [ "$cmd" = help ] || exit 2 ;;
+  *) sed -n '2,11p' "$0"; [ "$cmd" = help ] || exit 2 ;;
 esac
