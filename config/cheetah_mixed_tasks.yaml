@@ -30,7 +30,10 @@ env:
     max_interval_steps: 300
 
 # Learning (cemrl_train, trainer_node). Settings of the released code (cemrl.md sec. 7)
-# except the encoder width: 200 (as PEARL) instead of 10 x input = 470, 5x cheaper.
+# except, for wall-clock efficiency on a 2-core laptop (as the velocity configs): encoder
+# width 200 (as PEARL) instead of 10 x input = 470, 5x cheaper; 4x fewer collected steps
+# per epoch for the same SAC updates (1 update per env step); at most 1000
+# reconstruction steps per epoch.
 encoder:
   hidden: [200, 200, 200]
   num_classes: 3              # K base tasks
@@ -43,11 +46,11 @@ decoder:
 reconstruction:
   lr: 3.0e-4
   batch_size: 256
-  max_steps: 5000             # per epoch, fewer with early stopping
+  max_steps: 1000             # per epoch, fewer with early stopping (released: 5000)
   alpha_kl: 1e-2              # weight of KL(q(z|c,k) || p(z|k)), as for directions
   beta_kl: 1e-2               # weight of KL(q(y|c) || uniform)
   validation_fraction: 0.2    # episodes held out for early stopping
-  patience: 500               # steps without a better validation loss
+  patience: 300               # steps without a better validation loss
 sac:
   hidden: [300, 300, 300]
   lr: 3.0e-4
@@ -58,8 +61,8 @@ train:
   seed: 0
   threads: 2                  # SAC and ELBO updates: 1 or 2 threads, the same result
   buffer_capacity: 1000000
-  collect_episodes: 40         # per epoch, each on a random training task
-  sac_steps: 2000             # per epoch
+  collect_episodes: 10        # per epoch, each on a random training task (released: 40)
+  sac_steps: 2000             # per epoch: 1 update per env step (released: 0.25)
   sac_batch_size: 256
   checkpoint_every: 1         # epochs
   snapshot_buffer: true       # so that --resume continues with the same data
