@@ -65,92 +65,88 @@ int run(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
 
-  try {
-    auto model = cemrl::CemrlModel::load(checkpoint);
-    const cemrl::CemrlConfig& config = model->config();
-    const int K = config.encoder.num_classes;
-    std::ofstream trace;
-    if (!trace_path.empty()) {
-      trace.open(trace_path);
-      if (!trace) throw std::runtime_error("cannot write '" + trace_path + "'");
-      trace << "episode,step,time,task_param,forward_velocity,reward,most_likely_class,z0,z0_var";
-      for (int k = 0; k < K; ++k) trace << ",p" << k;
-      trace << ",task_family,policy_z0";
-      if (ablation == "all") trace << ",ablation";
-      trace << "\n";
-    }
-    std::string variant_label;
-    auto on_tick = [&](const cemrl::EvalTick& tick) {
-      if (!trace.is_open()) return;
-      const auto& t = *tick.transition;
-      const auto& b = *tick.belief;
-      trace << tick.episode << ',' << t.step << ',' << t.time << ',' << t.task.params[0] << ','
-            << t.forward_velocity << ',' << t.reward << ',' << b.most_likely_class << ','
-            << b.z[0] << ',' << b.z_variance[0];
-      for (int k = 0; k < b.class_probs.size(); ++k) trace << ',' << b.class_probs[k];
-      trace << ',' << t.task.name() << ',' << (*tick.policy_z)[0];
-      if (ablation == "all") trace << ',' << variant_label;
-      trace << '\n';
-    };
+  // Errors propagate to guardedMain, which prints them and exits with status 1.
+  auto model = cemrl::CemrlModel::load(checkpoint);
+  const cemrl::CemrlConfig& config = model->config();
+  const int K = config.encoder.num_classes;
+  std::ofstream trace;
+  if (!trace_path.empty()) {
+    trace.open(trace_path);
+    if (!trace) throw std::runtime_error("cannot write '" + trace_path + "'");
+    trace << "episode,step,time,task_param,forward_velocity,reward,most_likely_class,z0,z0_var";
+    for (int k = 0; k < K; ++k) trace << ",p" << k;
+    trace << ",task_family,policy_z0";
+    if (ablation == "all") trace << ",ablation";
+    trace << "\n";
+  }
+  std::string variant_label;
+  auto on_tick = [&](const cemrl::EvalTick& tick) {
+    if (!trace.is_open()) return;
+    const auto& t = *tick.transition;
+    const auto& b = *tick.belief;
+    trace << tick.episode << ',' << t.step << ',' << t.time << ',' << t.task.params[0] << ','
+          << t.forward_velocity << ',' << t.reward << ',' << b.most_likely_class << ','
+          << b.z[0] << ',' << b.z_variance[0];
+    for (int k = 0; k < b.class_probs.size(); ++k) trace << ',' << b.class_probs[k];
+    trace << ',' << t.task.name() << ',' << (*tick.policy_z)[0];
+    if (ablation == "all") trace << ',' << variant_label;
+    trace << '\n';
+  };
 
-    std::printf("checkpoint %s (version %u, %lu env steps, epoch %d)\n", checkpoint.c_str(),
-                model->version, static_cast<unsigned long>(model->env_steps), model->epoch);
-    std::printf("%d episodes of %d steps, %s\n", episodes,
-                config.eval.episode_length > 0 ? config.eval.episode_length
-                                               : config.env.episode_length,
-                no_switch ? "task fixed per episode" : "task switches inside episodes");
-    const bool velocity = config.env.tasks.includes(cemrl::TaskFamily::GoalVelocity);
-    double reference = std::nan("");
-    for (const Variant& v : variants(ablation, config, noise_std)) {
-      cemrl::Evaluator evaluator(config, *model);
-      evaluator.setAblation(v.ablation);
-      variant_label = v.ablation.describe();
-      // The same seeds for every variant: the drop compares like with like.
-      const cemrl::EvalStats s = evaluator.run(episodes, !no_switch, seed, on_tick);
-      if (std::isnan(reference)) reference = s.mean_return;
-      std::printf("%-28s mean return %9.1f", v.label.c_str(), s.mean_return);
-      if (ablation == "all" && !v.ablation.active()) std::printf("  (reference)");
-      if (ablation == "all" && v.ablation.active()) {
-        std::printf("  drop %8.1f (%.0f%% of |reference|)", reference - s.mean_return,
-                    100.0 * (reference - s.mean_return) / std::abs(reference));
-      }
-      std::printf("\n");
-      if (velocity) {
-        std::printf("  velocity error after settling %.3f m/s; %d goals, %.0f%% reached within "
-                    "%.1f m/s after %.1f ticks on average\n",
-                    s.velocity_error, s.changes, 100 * s.settled_fraction, config.eval.tolerance,
-                    s.settle_ticks);
-      }
-      if (config.env.tasks.mixed()) {
-        for (const auto& b : s.base_tasks) {
-          std::printf("  %-14s %6ld ticks, reward/tick %7.3f, most likely class:",
-                      cemrl::toString(b.family).c_str(), b.ticks, b.mean_reward);
-          for (int k = 0; k < K; ++k) {
-            std::printf(" %3.0f%%", b.ticks ? 100.0 * b.most_likely_class[k] / b.ticks : 0.0);
-          }
-          std::printf("\n");
+  std::printf("checkpoint %s (version %u, %lu env steps, epoch %d)\n", checkpoint.c_str(),
+              model->version, static_cast<unsigned long>(model->env_steps), model->epoch);
+  std::printf("%d episodes of %d steps, %s\n", episodes,
+              config.eval.episode_length > 0 ? config.eval.episode_length
+                                             : config.env.episode_length,
+              no_switch ? "task fixed per episode" : "task switches inside episodes");
+  const bool velocity = config.env.tasks.includes(cemrl::TaskFamily::GoalVelocity);
+  double reference = std::nan("");
+  for (const Variant& v : variants(ablation, config, noise_std)) {
+    cemrl::Evaluator evaluator(config, *model);
+    evaluator.setAblation(v.ablation);
+    variant_label = v.ablation.describe();
+    // The same seeds for every variant: the drop compares like with like.
+    const cemrl::EvalStats s = evaluator.run(episodes, !no_switch, seed, on_tick);
+    if (std::isnan(reference)) reference = s.mean_return;
+    std::printf("%-28s mean return %9.1f", v.label.c_str(), s.mean_return);
+    if (ablation == "all" && !v.ablation.active()) std::printf("  (reference)");
+    if (ablation == "all" && v.ablation.active()) {
+      std::printf("  drop %8.1f (%.0f%% of |reference|)", reference - s.mean_return,
+                  100.0 * (reference - s.mean_return) / std::abs(reference));
+    }
+    std::printf("\n");
+    if (velocity) {
+      std::printf("  velocity error after settling %.3f m/s; %d goals, %.0f%% reached within "
+                  "%.1f m/s after %.1f ticks on average\n",
+                  s.velocity_error, s.changes, 100 * s.settled_fraction, config.eval.tolerance,
+                  s.settle_ticks);
+    }
+    if (config.env.tasks.mixed()) {
+      for (const auto& b : s.base_tasks) {
+        std::printf("  %-14s %6ld ticks, reward/tick %7.3f, most likely class:",
+                    cemrl::toString(b.family).c_str(), b.ticks, b.mean_reward);
+        for (int k = 0; k < K; ++k) {
+          std::printf(" %3.0f%%", b.ticks ? 100.0 * b.most_likely_class[k] / b.ticks : 0.0);
         }
+        std::printf("\n");
       }
     }
-    if (config.train.context_mode == cemrl::ContextMode::Pearl) {
-      const int n = few_shot_episodes > 0 ? few_shot_episodes : config.eval.few_shot_episodes;
-      cemrl::FewShotEvaluator few_shot(config, *model);
-      const cemrl::FewShotStats s = few_shot.run(episodes, n, seed);
-      std::printf(
-          "few-shot (PEARL protocol, pearl mode): %d test tasks x %d episodes, "
-          "posterior from the earlier episodes of the task\n",
-          s.tasks, n);
-      std::printf("  mean return by episode:");
-      for (double r : s.mean_return_by_episode) std::printf(" %9.1f", r);
-      std::printf("\n%-28s mean return %9.1f  (episode %d, reported as PEARL does)\n",
-                  "few-shot last episode", s.final_return, n);
-      if (velocity) {
-        std::printf("  velocity error over the last episode %.3f m/s\n", s.final_velocity_error);
-      }
+  }
+  if (config.train.context_mode == cemrl::ContextMode::Pearl) {
+    const int n = few_shot_episodes > 0 ? few_shot_episodes : config.eval.few_shot_episodes;
+    cemrl::FewShotEvaluator few_shot(config, *model);
+    const cemrl::FewShotStats s = few_shot.run(episodes, n, seed);
+    std::printf(
+        "few-shot (PEARL protocol, pearl mode): %d test tasks x %d episodes, "
+        "posterior from the earlier episodes of the task\n",
+        s.tasks, n);
+    std::printf("  mean return by episode:");
+    for (double r : s.mean_return_by_episode) std::printf(" %9.1f", r);
+    std::printf("\n%-28s mean return %9.1f  (episode %d, reported as PEARL does)\n",
+                "few-shot last episode", s.final_return, n);
+    if (velocity) {
+      std::printf("  velocity error over the last episode %.3f m/s\n", s.final_velocity_error);
     }
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "cemrl_eval: %s\n", e.what());
-    return 1;
   }
   return 0;
 }

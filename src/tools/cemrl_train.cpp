@@ -36,45 +36,41 @@ int run(int argc, char** argv) {
       ->check(CLI::Range(1, 2));
   CLI11_PARSE(app, argc, argv);
 
-  try {
-    cemrl::CemrlConfig config = cemrl::CemrlConfig::fromFile(config_path);
-    if (epochs >= 0) config.train.epochs = epochs;
-    if (threads > 0) config.setThreads(threads);  // not in config.yaml: resume still matches
-    if (!resume && std::filesystem::exists(out_dir + "/checkpoint.ckpt")) {
-      std::fprintf(stderr, "%s already holds a run: pass --resume to continue it, or choose "
-                   "another --out\n", out_dir.c_str());
-      return 2;
-    }
-    cemrl::CemrlTrainer trainer(config, out_dir);
-    if (resume) {
-      trainer.resume();
-      std::printf("resumed %s at epoch %d, %lu env steps\n", out_dir.c_str(), trainer.epoch(),
-                  static_cast<unsigned long>(trainer.model().env_steps));
-    }
-    const int start_epoch = trainer.epoch();
-    double spent = 0;
-    trainer.run([&](const cemrl::EpochLog& log) {
-      spent += log.epoch_seconds;
-      const int done = log.epoch - start_epoch;
-      const double eta = spent / done * (config.train.epochs - log.epoch);
-      std::printf("epoch %d/%d | %lu steps | %s | collect %.1f | eval %.1f (fixed %.1f) | "
-                  "|v-g| %.2f | elbo %.3f (%d steps) | q %.3f | alpha %.3f | ETA %s\n",
-                  log.epoch, config.train.epochs, static_cast<unsigned long>(log.env_steps),
-                  duration(log.wall_time).c_str(), log.collect_return,
-                  log.eval_switch.mean_return, log.eval_fixed.mean_return,
-                  log.eval_switch.velocity_error, log.reconstruction.train_loss,
-                  log.reconstruction.steps, log.sac.q1_loss, log.sac.alpha, duration(eta).c_str());
-      if (log.evaluated && config.train.context_mode == cemrl::ContextMode::Pearl) {
-        std::printf("  few-shot (PEARL protocol) last-episode return %.1f\n",
-                    log.eval_few_shot.final_return);
-      }
-      std::fflush(stdout);
-    });
-    std::printf("done: %s/model.ckpt\n", out_dir.c_str());
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "cemrl_train: %s\n", e.what());
-    return 1;
+  // Errors propagate to guardedMain, which prints them and exits with status 1.
+  cemrl::CemrlConfig config = cemrl::CemrlConfig::fromFile(config_path);
+  if (epochs >= 0) config.train.epochs = epochs;
+  if (threads > 0) config.setThreads(threads);  // not in config.yaml: resume still matches
+  if (!resume && std::filesystem::exists(out_dir + "/checkpoint.ckpt")) {
+    std::fprintf(stderr, "%s already holds a run: pass --resume to continue it, or choose "
+                 "another --out\n", out_dir.c_str());
+    return 2;
   }
+  cemrl::CemrlTrainer trainer(config, out_dir);
+  if (resume) {
+    trainer.resume();
+    std::printf("resumed %s at epoch %d, %lu env steps\n", out_dir.c_str(), trainer.epoch(),
+                static_cast<unsigned long>(trainer.model().env_steps));
+  }
+  const int start_epoch = trainer.epoch();
+  double spent = 0;
+  trainer.run([&](const cemrl::EpochLog& log) {
+    spent += log.epoch_seconds;
+    const int done = log.epoch - start_epoch;
+    const double eta = spent / done * (config.train.epochs - log.epoch);
+    std::printf("epoch %d/%d | %lu steps | %s | collect %.1f | eval %.1f (fixed %.1f) | "
+                "|v-g| %.2f | elbo %.3f (%d steps) | q %.3f | alpha %.3f | ETA %s\n",
+                log.epoch, config.train.epochs, static_cast<unsigned long>(log.env_steps),
+                duration(log.wall_time).c_str(), log.collect_return,
+                log.eval_switch.mean_return, log.eval_fixed.mean_return,
+                log.eval_switch.velocity_error, log.reconstruction.train_loss,
+                log.reconstruction.steps, log.sac.q1_loss, log.sac.alpha, duration(eta).c_str());
+    if (log.evaluated && config.train.context_mode == cemrl::ContextMode::Pearl) {
+      std::printf("  few-shot (PEARL protocol) last-episode return %.1f\n",
+                  log.eval_few_shot.final_return);
+    }
+    std::fflush(stdout);
+  });
+  std::printf("done: %s/model.ckpt\n", out_dir.c_str());
   return 0;
 }
 

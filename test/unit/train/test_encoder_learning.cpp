@@ -33,6 +33,26 @@ double spearman(const std::vector<double>& a, const std::vector<double>& b) {
   return 1.0 - 6.0 * d2 / (n * (n * n - 1.0));
 }
 
+// `repeats` rounds of one episode per task, uniform random actions; each transition's
+// task parameter is its task's first parameter.
+void collectRandom(Environment& env, const std::vector<Task>& tasks, int repeats,
+                   std::mt19937_64& rng, ReplayBuffer& buffer) {
+  uint64_t episode = 0;
+  Eigen::VectorXd action(env.actionDim());
+  for (int repeat = 0; repeat < repeats; ++repeat) {
+    for (const Task& task : tasks) {
+      env.reset(++episode, task);
+      while (!env.episodeOver()) {
+        for (int i = 0; i < action.size(); ++i) action[i] = nn::uniform(rng, -1, 1);
+        const Transition& t = env.step(action);
+        buffer.add(episode, t.step, t.state.cast<float>(), t.action.cast<float>(),
+                   static_cast<float>(t.reward), t.next_state.cast<float>(), t.done,
+                   static_cast<float>(task.params[0]));
+      }
+    }
+  }
+}
+
 TEST(EncoderLearning, ZOrdersGoalVelocities) {
   EnvConfig ec;
   ec.episode_length = 100;
@@ -41,20 +61,9 @@ TEST(EncoderLearning, ZOrdersGoalVelocities) {
   const std::vector<double> goals = {0.5, 1.0, 1.5, 2.0, 2.5, 3.0};
   ReplayBuffer buffer(20000, env.observationDim(), env.actionDim(), 1);
   std::mt19937_64 rng(1);
-  uint64_t episode = 0;
-  Eigen::VectorXd action(env.actionDim());
-  for (int repeat = 0; repeat < 4; ++repeat) {
-    for (size_t g = 0; g < goals.size(); ++g) {
-      env.reset(++episode, goalVelocityTask(goals[g]));
-      while (!env.episodeOver()) {
-        for (int i = 0; i < action.size(); ++i) action[i] = nn::uniform(rng, -1, 1);
-        const Transition& t = env.step(action);
-        buffer.add(episode, t.step, t.state.cast<float>(), t.action.cast<float>(),
-                   static_cast<float>(t.reward), t.next_state.cast<float>(), t.done,
-                   static_cast<float>(goals[g]));
-      }
-    }
-  }
+  std::vector<Task> tasks;
+  for (double goal : goals) tasks.push_back(goalVelocityTask(goal));
+  collectRandom(env, tasks, 4, rng, buffer);
   Normalizer normalizer(buffer.featureDim());
   normalizer.fit(buffer);
 
@@ -111,20 +120,7 @@ TEST(EncoderLearning, DISABLED_DirectionClassesManySeeds) {
   for (int seed = 1; seed <= 8; ++seed) {
     ReplayBuffer buffer(20000, env.observationDim(), env.actionDim(), 1);
     std::mt19937_64 rng(seed);
-    uint64_t episode = 0;
-    Eigen::VectorXd action(env.actionDim());
-    for (int repeat = 0; repeat < 12; ++repeat) {
-      for (double dir : {-1.0, 1.0}) {
-        env.reset(++episode, goalDirectionTask(dir));
-        while (!env.episodeOver()) {
-          for (int i = 0; i < action.size(); ++i) action[i] = nn::uniform(rng, -1, 1);
-          const Transition& t = env.step(action);
-          buffer.add(episode, t.step, t.state.cast<float>(), t.action.cast<float>(),
-                     static_cast<float>(t.reward), t.next_state.cast<float>(), t.done,
-                     static_cast<float>(dir));
-        }
-      }
-    }
+    collectRandom(env, {goalDirectionTask(-1.0), goalDirectionTask(1.0)}, 12, rng, buffer);
     Normalizer normalizer(buffer.featureDim());
     normalizer.fit(buffer);
     EncoderConfig enc_config;
