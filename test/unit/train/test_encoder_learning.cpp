@@ -107,20 +107,26 @@ TEST(EncoderLearning, ZOrdersGoalVelocities) {
 // config (alpha_KL = beta_KL = 1e-2, prior N(k, 0.5^2)), small nets as above; data and
 // initialisation seeds 1..8. Per seed: the share of each direction's full windows whose
 // most likely class is 0, and how well the belief's z (of that class) tells the
-// directions apart (best threshold accuracy, 0.5 = not at all). Run with
+// directions apart (best threshold accuracy, 0.5 = not at all). Three budgets: 12
+// episodes per direction and 1500 ELBO steps (early stopping on, as in training), the
+// same steps on 60 episodes, and 60 episodes with 6000 steps. Run with
 //   .ws/devel/lib/cemrl_ros/train_test_encoder_learning --gtest_also_run_disabled_tests
 //       --gtest_filter='*DirectionClasses*'
-TEST(EncoderLearning, DISABLED_DirectionClassesManySeeds) {
+void directionClassStudy(int episodes_per_direction, int max_steps) {
   EnvConfig ec;
   ec.episode_length = 100;
   ec.trigger.mode = TriggerMode::None;
   ec.tasks.family = TaskFamily::GoalDirection;
   Environment env(ec);
   int separated = 0;
+  std::printf("%d episodes per direction, at most %d ELBO steps\n", episodes_per_direction,
+              max_steps);
   for (int seed = 1; seed <= 8; ++seed) {
-    ReplayBuffer buffer(20000, env.observationDim(), env.actionDim(), 1);
+    ReplayBuffer buffer(2 * 100 * episodes_per_direction, env.observationDim(),
+                        env.actionDim(), 1);
     std::mt19937_64 rng(seed);
-    collectRandom(env, {goalDirectionTask(-1.0), goalDirectionTask(1.0)}, 12, rng, buffer);
+    collectRandom(env, {goalDirectionTask(-1.0), goalDirectionTask(1.0)},
+                  episodes_per_direction, rng, buffer);
     Normalizer normalizer(buffer.featureDim());
     normalizer.fit(buffer);
     EncoderConfig enc_config;
@@ -135,7 +141,7 @@ TEST(EncoderLearning, DISABLED_DirectionClassesManySeeds) {
     Decoder<float> decoder(dec_config, init);
     ReconstructionConfig rc;
     rc.batch_size = 128;
-    rc.max_steps = 1500;
+    rc.max_steps = max_steps;
     rc.lr = 1e-3;
     rc.alpha_kl = rc.beta_kl = 1e-2;
     ReconstructionTrainer trainer(rc, encoder, decoder);
@@ -174,6 +180,12 @@ TEST(EncoderLearning, DISABLED_DirectionClassesManySeeds) {
   }
   std::printf("classes take one direction each (>= 80 points apart) in %d of 8 seeds\n",
               separated);
+}
+
+TEST(EncoderLearning, DISABLED_DirectionClassesManySeeds) {
+  directionClassStudy(12, 1500);
+  directionClassStudy(60, 1500);
+  directionClassStudy(60, 6000);
 }
 
 }  // namespace
