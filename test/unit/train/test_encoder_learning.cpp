@@ -102,16 +102,61 @@ TEST(EncoderLearning, ZOrdersGoalVelocities) {
   EXPECT_GE(std::abs(rho), 0.9) << "rank correlation " << rho;
 }
 
-// Do the two classes (K = 2) of an encoder trained by the ELBO alone on random-action
-// data from both directions take one direction each? Settings of the shipped direction
-// config (alpha_KL = beta_KL = 1e-2, prior N(k, 0.5^2)), small nets as above; data and
-// initialisation seeds 1..8. Per seed: the share of each direction's full windows whose
-// most likely class is 0, and how well the belief's z (of that class) tells the
-// directions apart (best threshold accuracy, 0.5 = not at all). Three budgets: 12
-// episodes per direction and 1500 ELBO steps (early stopping on, as in training), the
-// same steps on 60 episodes, and 60 episodes with 6000 steps. Run with
+// What the class studies below read off an encoder trained by the ELBO alone: for every
+// full window of the buffer its slot, most likely class and that class's z.
+struct ClassStudyResult {
+  ReconstructionStats stats;
+  std::vector<int> slots, classes;
+  std::vector<float> z;
+};
+
+// Settings of the shipped direction and mixed-task configs (alpha_KL = beta_KL = 1e-2,
+// prior N(k, 0.5^2)), small nets as above, early stopping on as in training.
+ClassStudyResult trainClassStudy(const ReplayBuffer& buffer, int num_classes, int max_steps,
+                                 int seed, std::mt19937_64& rng) {
+  Normalizer normalizer(buffer.featureDim());
+  normalizer.fit(buffer);
+  EncoderConfig enc_config;
+  enc_config.input_dim = buffer.featureDim();
+  enc_config.hidden = {64, 64};
+  enc_config.context_length = 5;
+  enc_config.num_classes = num_classes;
+  DecoderConfig dec_config;
+  dec_config.hidden = {64, 64};
+  std::mt19937_64 init(seed + 1);
+  GmmEncoder<float> encoder(enc_config, init);
+  Decoder<float> decoder(dec_config, init);
+  ReconstructionConfig rc;
+  rc.batch_size = 128;
+  rc.max_steps = max_steps;
+  rc.lr = 1e-3;
+  rc.alpha_kl = rc.beta_kl = 1e-2;
+  ReconstructionTrainer trainer(rc, encoder, decoder);
+  ClassStudyResult result;
+  result.stats = trainer.train(buffer, normalizer, rng);
+  for (int i = 0; i < buffer.size(); ++i) {
+    if (buffer.step(buffer.slot(i)) >= 6) result.slots.push_back(buffer.slot(i));
+  }
+  Eigen::MatrixXf contexts, mask;
+  buffer.gatherContexts(result.slots, enc_config.context_length, contexts, mask);
+  normalizer.applyMasked(contexts, mask);
+  encoder.forward(contexts, mask);
+  for (size_t b = 0; b < result.slots.size(); ++b) {
+    const int k = encoder.mostLikelyClass(static_cast<Eigen::Index>(b));
+    result.classes.push_back(k);
+    result.z.push_back(encoder.means()(k, static_cast<Eigen::Index>(b)));
+  }
+  return result;
+}
+
+// Do the two classes (K = 2) take one direction each, on random-action data from both
+// directions? Data and initialisation seeds 1..8. Per seed: the share of each
+// direction's full windows whose most likely class is 0, and how well the belief's z
+// (of that class) tells the directions apart (best threshold accuracy, 0.5 = not at
+// all). Three budgets: 12 episodes per direction and 1500 ELBO steps, the same steps on
+// 60 episodes, and 60 episodes with 6000 steps. Run with
 //   .ws/devel/lib/cemrl_ros/train_test_encoder_learning --gtest_also_run_disabled_tests
-//       --gtest_filter='*DirectionClasses*'
+//       --gtest_filter='*ClassesManySeeds*'
 void directionClassStudy(int episodes_per_direction, int max_steps) {
   EnvConfig ec;
   ec.episode_length = 100;
@@ -127,42 +172,14 @@ void directionClassStudy(int episodes_per_direction, int max_steps) {
     std::mt19937_64 rng(seed);
     collectRandom(env, {goalDirectionTask(-1.0), goalDirectionTask(1.0)},
                   episodes_per_direction, rng, buffer);
-    Normalizer normalizer(buffer.featureDim());
-    normalizer.fit(buffer);
-    EncoderConfig enc_config;
-    enc_config.input_dim = buffer.featureDim();
-    enc_config.hidden = {64, 64};
-    enc_config.context_length = 5;
-    enc_config.num_classes = 2;
-    DecoderConfig dec_config;
-    dec_config.hidden = {64, 64};
-    std::mt19937_64 init(seed + 1);
-    GmmEncoder<float> encoder(enc_config, init);
-    Decoder<float> decoder(dec_config, init);
-    ReconstructionConfig rc;
-    rc.batch_size = 128;
-    rc.max_steps = max_steps;
-    rc.lr = 1e-3;
-    rc.alpha_kl = rc.beta_kl = 1e-2;
-    ReconstructionTrainer trainer(rc, encoder, decoder);
-    const ReconstructionStats stats = trainer.train(buffer, normalizer, rng);
-
-    std::vector<int> slots;
-    for (int i = 0; i < buffer.size(); ++i) {
-      if (buffer.step(buffer.slot(i)) >= 6) slots.push_back(buffer.slot(i));  // full windows
-    }
-    Eigen::MatrixXf contexts, mask;
-    buffer.gatherContexts(slots, enc_config.context_length, contexts, mask);
-    normalizer.applyMasked(contexts, mask);
-    encoder.forward(contexts, mask);
+    const ClassStudyResult r = trainClassStudy(buffer, 2, max_steps, seed, rng);
     double class0[2] = {0, 0}, count[2] = {0, 0};
     std::vector<std::pair<float, int>> z_dir;
-    for (size_t b = 0; b < slots.size(); ++b) {
-      const int forward = buffer.taskParam(slots[b]) > 0;
-      const int k = encoder.mostLikelyClass(static_cast<Eigen::Index>(b));
-      class0[forward] += k == 0;
+    for (size_t b = 0; b < r.slots.size(); ++b) {
+      const int forward = buffer.taskParam(r.slots[b]) > 0;
+      class0[forward] += r.classes[b] == 0;
       count[forward] += 1;
-      z_dir.emplace_back(encoder.means()(k, static_cast<Eigen::Index>(b)), forward);
+      z_dir.emplace_back(r.z[b], forward);
     }
     std::sort(z_dir.begin(), z_dir.end());
     double forward_below = 0, total_forward = count[1], best = 0.5;
@@ -176,7 +193,7 @@ void directionClassStudy(int episodes_per_direction, int max_steps) {
     separated += std::abs(back0 - fwd0) >= 0.8;
     std::printf("seed %d: %d ELBO steps, reward loss %.3f; class 0 backward %.0f %%, forward "
                 "%.0f %%; z threshold accuracy %.2f\n",
-                seed, stats.steps, stats.reward_loss, 100 * back0, 100 * fwd0, best);
+                seed, r.stats.steps, r.stats.reward_loss, 100 * back0, 100 * fwd0, best);
   }
   std::printf("classes take one direction each (>= 80 points apart) in %d of 8 seeds\n",
               separated);
@@ -186,6 +203,62 @@ TEST(EncoderLearning, DISABLED_DirectionClassesManySeeds) {
   directionClassStudy(12, 1500);
   directionClassStudy(60, 1500);
   directionClassStudy(60, 6000);
+}
+
+// The same for cheetah-mixed-tasks' base tasks (K = 3): goal velocity 1.5 and 2.5 m/s,
+// rollover forward and backward, stand-up (twice, so each base task has a third of the
+// episodes). Per seed: each base task's windows per class; the base tasks count as
+// separated when their majority classes differ and hold >= 80 % of each one's windows.
+void mixedTaskClassStudy(int episodes_per_base_task, int max_steps) {
+  EnvConfig ec;
+  ec.episode_length = 100;
+  ec.trigger.mode = TriggerMode::None;
+  ec.tasks.family = TaskFamily::GoalVelocity;
+  ec.tasks.base_tasks = {TaskFamily::GoalVelocity, TaskFamily::Rollover, TaskFamily::StandUp};
+  Environment env(ec);
+  const std::vector<Task> tasks = {goalVelocityTask(1.5), goalVelocityTask(2.5),
+                                   rolloverTask(1.0),     rolloverTask(-1.0),
+                                   standUpTask(),         standUpTask()};
+  const int base_of_task[] = {0, 0, 1, 1, 2, 2};
+  const char* base_name[] = {"goal velocity", "rollover", "stand-up"};
+  const int repeats = episodes_per_base_task / 2;
+  int separated = 0;
+  std::printf("%d episodes per base task, at most %d ELBO steps\n", episodes_per_base_task,
+              max_steps);
+  for (int seed = 1; seed <= 8; ++seed) {
+    ReplayBuffer buffer(static_cast<int>(tasks.size()) * 100 * repeats, env.observationDim(),
+                        env.actionDim(), 1);
+    std::mt19937_64 rng(seed);
+    collectRandom(env, tasks, repeats, rng, buffer);
+    const ClassStudyResult r = trainClassStudy(buffer, 3, max_steps, seed, rng);
+    double share[3][3] = {}, count[3] = {};
+    for (size_t b = 0; b < r.slots.size(); ++b) {
+      // collectRandom numbers episodes from 1, going through the tasks in order.
+      const uint64_t episode = buffer.episode(r.slots[b]);
+      const int base = base_of_task[(episode - 1) % tasks.size()];
+      share[base][r.classes[b]] += 1;
+      count[base] += 1;
+    }
+    bool distinct = true, pure = true;
+    int majority[3];
+    std::printf("seed %d: %d ELBO steps, reward loss %.3f;", seed, r.stats.steps,
+                r.stats.reward_loss);
+    for (int base = 0; base < 3; ++base) {
+      majority[base] = static_cast<int>(std::max_element(share[base], share[base] + 3) - share[base]);
+      pure = pure && share[base][majority[base]] >= 0.8 * count[base];
+      for (int other = 0; other < base; ++other) distinct = distinct && majority[other] != majority[base];
+      std::printf(" %s %.0f/%.0f/%.0f %%", base_name[base], 100 * share[base][0] / count[base],
+                  100 * share[base][1] / count[base], 100 * share[base][2] / count[base]);
+    }
+    std::printf("\n");
+    separated += distinct && pure;
+  }
+  std::printf("base tasks on classes of their own (>= 80 %%) in %d of 8 seeds\n", separated);
+}
+
+TEST(EncoderLearning, DISABLED_MixedTaskClassesManySeeds) {
+  mixedTaskClassStudy(60, 1500);
+  mixedTaskClassStudy(60, 6000);
 }
 
 }  // namespace
