@@ -53,6 +53,30 @@ void collectRandom(Environment& env, const std::vector<Task>& tasks, int repeats
   }
 }
 
+// Small nets, a short window and a fast schedule: what learning checks can afford.
+EncoderConfig smallEncoder(int input_dim, int num_classes) {
+  EncoderConfig c;
+  c.input_dim = input_dim;
+  c.hidden = {64, 64};
+  c.context_length = 5;
+  c.num_classes = num_classes;
+  return c;
+}
+
+DecoderConfig smallDecoder() {
+  DecoderConfig c;
+  c.hidden = {64, 64};
+  return c;
+}
+
+ReconstructionConfig fastReconstruction(int max_steps) {
+  ReconstructionConfig c;
+  c.batch_size = 128;
+  c.max_steps = max_steps;
+  c.lr = 1e-3;
+  return c;
+}
+
 TEST(EncoderLearning, ZOrdersGoalVelocities) {
   EnvConfig ec;
   ec.episode_length = 100;
@@ -67,20 +91,10 @@ TEST(EncoderLearning, ZOrdersGoalVelocities) {
   Normalizer normalizer(buffer.featureDim());
   normalizer.fit(buffer);
 
-  EncoderConfig enc_config;
-  enc_config.input_dim = buffer.featureDim();
-  enc_config.hidden = {64, 64};
-  enc_config.context_length = 5;
-  DecoderConfig dec_config;
-  dec_config.hidden = {64, 64};
   std::mt19937_64 init(2);
-  GmmEncoder<float> encoder(enc_config, init);
-  Decoder<float> decoder(dec_config, init);
-  ReconstructionConfig rc;
-  rc.batch_size = 128;
-  rc.max_steps = 1500;
-  rc.lr = 1e-3;
-  ReconstructionTrainer trainer(rc, encoder, decoder);
+  GmmEncoder<float> encoder(smallEncoder(buffer.featureDim(), 1), init);
+  Decoder<float> decoder(smallDecoder(), init);
+  ReconstructionTrainer trainer(fastReconstruction(1500), encoder, decoder);
   const ReconstructionStats stats = trainer.train(buffer, normalizer, rng);
   EXPECT_GT(stats.steps, 200);
 
@@ -116,20 +130,10 @@ ClassStudyResult trainClassStudy(const ReplayBuffer& buffer, int num_classes, in
                                  int seed, std::mt19937_64& rng) {
   Normalizer normalizer(buffer.featureDim());
   normalizer.fit(buffer);
-  EncoderConfig enc_config;
-  enc_config.input_dim = buffer.featureDim();
-  enc_config.hidden = {64, 64};
-  enc_config.context_length = 5;
-  enc_config.num_classes = num_classes;
-  DecoderConfig dec_config;
-  dec_config.hidden = {64, 64};
   std::mt19937_64 init(seed + 1);
-  GmmEncoder<float> encoder(enc_config, init);
-  Decoder<float> decoder(dec_config, init);
-  ReconstructionConfig rc;
-  rc.batch_size = 128;
-  rc.max_steps = max_steps;
-  rc.lr = 1e-3;
+  GmmEncoder<float> encoder(smallEncoder(buffer.featureDim(), num_classes), init);
+  Decoder<float> decoder(smallDecoder(), init);
+  ReconstructionConfig rc = fastReconstruction(max_steps);
   rc.alpha_kl = rc.beta_kl = 1e-2;
   ReconstructionTrainer trainer(rc, encoder, decoder);
   ClassStudyResult result;
@@ -138,7 +142,7 @@ ClassStudyResult trainClassStudy(const ReplayBuffer& buffer, int num_classes, in
     if (buffer.step(buffer.slot(i)) >= 6) result.slots.push_back(buffer.slot(i));
   }
   Eigen::MatrixXf contexts, mask;
-  buffer.gatherContexts(result.slots, enc_config.context_length, contexts, mask);
+  buffer.gatherContexts(result.slots, encoder.config().context_length, contexts, mask);
   normalizer.applyMasked(contexts, mask);
   encoder.forward(contexts, mask);
   for (size_t b = 0; b < result.slots.size(); ++b) {
