@@ -9,6 +9,8 @@
 #include <gtest/gtest.h>
 
 #include "cemrl/env/environment.h"
+#include "cemrl/model/cemrl_model.h"
+#include "cemrl/train/evaluator.h"
 #include "cemrl/nn/random.h"
 #include "cemrl/train/reconstruction_trainer.h"
 #include "cemrl/train/relabeler.h"
@@ -63,8 +65,10 @@ EncoderConfig smallEncoder(int input_dim, int num_classes) {
   return c;
 }
 
-DecoderConfig smallDecoder() {
+DecoderConfig smallDecoder(const ReplayBuffer& buffer) {
   DecoderConfig c;
+  c.obs_dim = c.state_dims = buffer.obsDim();
+  c.action_dim = buffer.actionDim();
   c.hidden = {64, 64};
   return c;
 }
@@ -93,7 +97,7 @@ TEST(EncoderLearning, ZOrdersGoalVelocities) {
 
   std::mt19937_64 init(2);
   GmmEncoder<float> encoder(smallEncoder(buffer.featureDim(), 1), init);
-  Decoder<float> decoder(smallDecoder(), init);
+  Decoder<float> decoder(smallDecoder(buffer), init);
   ReconstructionTrainer trainer(fastReconstruction(1500), encoder, decoder);
   const ReconstructionStats stats = trainer.train(buffer, normalizer, rng);
   EXPECT_GT(stats.steps, 200);
@@ -132,7 +136,7 @@ ClassStudyResult trainClassStudy(const ReplayBuffer& buffer, int num_classes, in
   normalizer.fit(buffer);
   std::mt19937_64 init(seed + 1);
   GmmEncoder<float> encoder(smallEncoder(buffer.featureDim(), num_classes), init);
-  Decoder<float> decoder(smallDecoder(), init);
+  Decoder<float> decoder(smallDecoder(buffer), init);
   ReconstructionConfig rc = fastReconstruction(max_steps);
   rc.alpha_kl = rc.beta_kl = 1e-2;
   ReconstructionTrainer trainer(rc, encoder, decoder);
@@ -207,6 +211,51 @@ TEST(EncoderLearning, DISABLED_DirectionClassesManySeeds) {
   directionClassStudy(12, 1500);
   directionClassStudy(60, 1500);
   directionClassStudy(60, 6000);
+}
+
+// The same question on data from a policy that runs the way it is told: the shipped
+// direction model's deterministic policy with its own online belief, 60 test episodes
+// of 100 steps, the direction fixed per episode or flipped inside episodes. There
+// r = d v is about |v| for both directions d, so the reward needs the task only in the
+// ticks before a turn. Same encoder, settings and budget as the 6000-step random-data
+// case above.
+TEST(EncoderLearning, DISABLED_DirectionClassesOnPolicyData) {
+  auto model = CemrlModel::load(packageDir() + "/weights/cheetah_non_stationary_dir/model.ckpt");
+  CemrlConfig config = model->config();
+  config.env.episode_length = 100;
+  config.eval.episode_length = 100;
+  config.eval.switching.min_interval_steps = 30;
+  config.eval.switching.max_interval_steps = 50;
+  const Environment env(config.env);  // for the sizes
+  for (bool switching : {false, true}) {
+    std::printf("policy data, direction %s\n", switching ? "flipped every 30-50 steps" : "fixed per episode");
+    int separated = 0;
+    for (int seed = 1; seed <= 8; ++seed) {
+      Evaluator evaluator(config, *model);
+      ReplayBuffer buffer(60 * 100, env.observationDim(), env.actionDim(), 1);
+      evaluator.run(60, switching, static_cast<uint64_t>(seed), [&](const EvalTick& tick) {
+        const Transition& t = *tick.transition;
+        if (t.reset) return;
+        buffer.add(static_cast<uint64_t>(tick.episode), t.step, t.state.cast<float>(),
+                   t.action.cast<float>(), static_cast<float>(t.reward),
+                   t.next_state.cast<float>(), t.done, static_cast<float>(t.task.params[0]));
+      });
+      std::mt19937_64 rng(seed);
+      const ClassStudyResult r = trainClassStudy(buffer, 2, 6000, seed, rng);
+      double class0[2] = {0, 0}, count[2] = {0, 0};
+      for (size_t b = 0; b < r.slots.size(); ++b) {
+        const int forward = buffer.taskParam(r.slots[b]) > 0;
+        class0[forward] += r.classes[b] == 0;
+        count[forward] += 1;
+      }
+      const double back0 = class0[0] / count[0], fwd0 = class0[1] / count[1];
+      separated += std::abs(back0 - fwd0) >= 0.8;
+      std::printf("seed %d: %d ELBO steps, reward loss %.3f; class 0 backward %.0f %%, forward %.0f %%\n",
+                  seed, r.stats.steps, r.stats.reward_loss, 100 * back0, 100 * fwd0);
+    }
+    std::printf("classes take one direction each (>= 80 points apart) in %d of 8 seeds\n",
+                separated);
+  }
 }
 
 // The same for cheetah-mixed-tasks' base tasks (K = 3): goal velocity 1.5 and 2.5 m/s,
