@@ -157,6 +157,17 @@ ClassStudyResult trainClassStudy(const ReplayBuffer& buffer, int num_classes, in
   return result;
 }
 
+// Shares of the backward and of the forward windows whose most likely class is 0.
+std::pair<double, double> classZeroShares(const ReplayBuffer& buffer, const ClassStudyResult& r) {
+  double class0[2] = {0, 0}, count[2] = {0, 0};
+  for (size_t b = 0; b < r.slots.size(); ++b) {
+    const int forward = buffer.taskParam(r.slots[b]) > 0;
+    class0[forward] += r.classes[b] == 0;
+    count[forward] += 1;
+  }
+  return {class0[0] / count[0], class0[1] / count[1]};
+}
+
 // Do the two classes (K = 2) take one direction each, on random-action data from both
 // directions? Data and initialisation seeds 1..8. Per seed: the share of each
 // direction's full windows whose most likely class is 0, and how well the belief's z
@@ -181,23 +192,22 @@ void directionClassStudy(int episodes_per_direction, int max_steps) {
     collectRandom(env, {goalDirectionTask(-1.0), goalDirectionTask(1.0)},
                   episodes_per_direction, rng, buffer);
     const ClassStudyResult r = trainClassStudy(buffer, 2, max_steps, seed, rng);
-    double class0[2] = {0, 0}, count[2] = {0, 0};
+    const auto [back0, fwd0] = classZeroShares(buffer, r);
     std::vector<std::pair<float, int>> z_dir;
+    double total_forward = 0;
     for (size_t b = 0; b < r.slots.size(); ++b) {
       const int forward = buffer.taskParam(r.slots[b]) > 0;
-      class0[forward] += r.classes[b] == 0;
-      count[forward] += 1;
+      total_forward += forward;
       z_dir.emplace_back(r.z[b], forward);
     }
     std::sort(z_dir.begin(), z_dir.end());
-    double forward_below = 0, total_forward = count[1], best = 0.5;
+    double forward_below = 0, best = 0.5;
     const double n = static_cast<double>(z_dir.size());
     for (size_t i = 0; i <= z_dir.size(); ++i) {
       const double acc = (static_cast<double>(i) - forward_below + total_forward - forward_below) / n;
       best = std::max({best, acc, 1.0 - acc});
       if (i < z_dir.size()) forward_below += z_dir[i].second;
     }
-    const double back0 = class0[0] / count[0], fwd0 = class0[1] / count[1];
     separated += std::abs(back0 - fwd0) >= 0.8;
     std::printf("seed %d: %d ELBO steps, reward loss %.3f; class 0 backward %.0f %%, forward "
                 "%.0f %%; z threshold accuracy %.2f\n",
@@ -242,13 +252,7 @@ TEST(EncoderLearning, DISABLED_DirectionClassesOnPolicyData) {
       });
       std::mt19937_64 rng(seed);
       const ClassStudyResult r = trainClassStudy(buffer, 2, 6000, seed, rng);
-      double class0[2] = {0, 0}, count[2] = {0, 0};
-      for (size_t b = 0; b < r.slots.size(); ++b) {
-        const int forward = buffer.taskParam(r.slots[b]) > 0;
-        class0[forward] += r.classes[b] == 0;
-        count[forward] += 1;
-      }
-      const double back0 = class0[0] / count[0], fwd0 = class0[1] / count[1];
+      const auto [back0, fwd0] = classZeroShares(buffer, r);
       separated += std::abs(back0 - fwd0) >= 0.8;
       std::printf("seed %d: %d ELBO steps, reward loss %.3f; class 0 backward %.0f %%, forward %.0f %%\n",
                   seed, r.stats.steps, r.stats.reward_loss, 100 * back0, 100 * fwd0);
