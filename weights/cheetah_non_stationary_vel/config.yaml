@@ -64,6 +64,7 @@ train:
   sac_batch_size: 256
   checkpoint_every: 1         # epochs
   snapshot_buffer: true       # so that --resume continues with the same data
+  next_z: same                # SAC's target on the transition's own z
 eval:
   episodes: 5                 # on test tasks, with task switches and again without
   switching: {mode: time, min_interval_steps: 100, max_interval_steps: 200}
