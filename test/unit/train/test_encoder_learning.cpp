@@ -1,6 +1,7 @@
 // A real learning signal in CI time: on cheetah data from a few goal velocities, the
-// encoder trained by the ELBO alone (no labels) must order the velocities by z. Also a
-// study of the direction classes (disabled: it reports, it does not assert).
+// encoder trained by the ELBO alone (no labels) must order the velocities by z. Also
+// studies of the mixture classes on direction and mixed-task data (disabled: they report,
+// they do not assert).
 #include <algorithm>
 #include <cstdio>
 #include <utility>
@@ -10,8 +11,8 @@
 
 #include "cemrl/env/environment.h"
 #include "cemrl/model/cemrl_model.h"
-#include "cemrl/train/evaluator.h"
 #include "cemrl/nn/random.h"
+#include "cemrl/train/evaluator.h"
 #include "cemrl/train/reconstruction_trainer.h"
 #include "cemrl/train/relabeler.h"
 
@@ -142,8 +143,9 @@ ClassStudyResult trainClassStudy(const ReplayBuffer& buffer, int num_classes, in
   ReconstructionTrainer trainer(rc, encoder, decoder);
   ClassStudyResult result;
   result.stats = trainer.train(buffer, normalizer, rng);
+  const int full_window = encoder.config().context_length + 1;  // steps before a full window
   for (int i = 0; i < buffer.size(); ++i) {
-    if (buffer.step(buffer.slot(i)) >= 6) result.slots.push_back(buffer.slot(i));
+    if (buffer.step(buffer.slot(i)) >= full_window) result.slots.push_back(buffer.slot(i));
   }
   Eigen::MatrixXf contexts, mask;
   buffer.gatherContexts(result.slots, encoder.config().context_length, contexts, mask);
