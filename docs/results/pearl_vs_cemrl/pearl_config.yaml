@@ -39,6 +39,7 @@ sac:
   gamma: 0.99
   tau: 5.0e-3
 train:
+  next_z: next                # what this run was trained with (the default before it became same)
   context_mode: pearl
   pearl_episodes_per_task: 2
   epochs: 100

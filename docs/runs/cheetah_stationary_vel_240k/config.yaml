@@ -50,6 +50,7 @@ sac:
   tau: 5.0e-3
   # target_entropy: -6        # default: -action dimension
 train:
+  next_z: next                # what this run was trained with (the default before it became same)
   epochs: 30
   seed: 0
   buffer_capacity: 1000000

@@ -42,11 +42,12 @@ struct TrainLoopConfig {
   // Pearl mode: collection episodes run in groups of this many on one training task, so
   // that every task collected has other episodes to draw its context from.
   int pearl_episodes_per_task = 2;
-  // z of the next state in SAC's target (train.next_z): false ("next") the stored z of
-  // the next transition, what the policy acts on there; true ("same") the transition's
-  // own z, so that one target never mixes two windows' codes (wrong only on the one step
-  // where the task changed).
-  bool same_next_z = false;
+  // z of the next state in SAC's target (train.next_z): true ("same", the default) the
+  // transition's own z, so that one target never mixes two windows' codes (wrong only on
+  // the one step where the task changed); false ("next") the stored z of the next
+  // transition, what the policy acts on there. "same" learned about twice as fast on all
+  // three cheetah tasks (docs/results.md).
+  bool same_next_z = true;
 };
 
 // Evaluation: deterministic policy, zero context at start, online z every tick.

@@ -70,16 +70,17 @@ TEST(CemrlTrainer, SameSeedSameWeights) {
   EXPECT_NE(allWeights(a.model()), allWeights(c.model()));
 }
 
-// train.next_z: same gives SAC's targets the transition's own z: the encoder learns the
-// same (the data of the first epoch does not depend on it), SAC does not.
+// train.next_z: same (the default) gives SAC's targets the transition's own z, next the
+// next transition's: the encoder learns the same (the data of the first epoch does not
+// depend on it), SAC does not.
 TEST(CemrlTrainer, NextZSameChangesOnlyWhatSacLearns) {
-  EXPECT_FALSE(CemrlConfig::fromText("").train.same_next_z);
+  EXPECT_TRUE(CemrlConfig::fromText("").train.same_next_z);
   EXPECT_THROW(CemrlConfig::fromText("train: {next_z: previous}\n"), std::invalid_argument);
-  std::string same_text = kTinyConfig;
+  std::string next_text = kTinyConfig;
   const std::string key = "sac_batch_size: 32}";
-  same_text.replace(same_text.find(key), key.size(), "sac_batch_size: 32, next_z: same}");
-  CemrlConfig next = CemrlConfig::fromText(kTinyConfig), same = CemrlConfig::fromText(same_text);
-  ASSERT_TRUE(same.train.same_next_z);
+  next_text.replace(next_text.find(key), key.size(), "sac_batch_size: 32, next_z: next}");
+  CemrlConfig next = CemrlConfig::fromText(next_text), same = CemrlConfig::fromText(kTinyConfig);
+  ASSERT_FALSE(next.train.same_next_z);
   next.train.epochs = same.train.epochs = 1;
   CemrlTrainer a(next, freshDir("next_z_next"));
   CemrlTrainer b(same, freshDir("next_z_same"));
