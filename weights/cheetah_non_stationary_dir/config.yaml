@@ -43,6 +43,7 @@ sac:
   gamma: 0.99
   tau: 5.0e-3
 train:
+  next_z: next                # what this run was trained with (the default before it became same)
   epochs: 80
   seed: 0
   buffer_capacity: 1000000
