@@ -43,9 +43,9 @@ sac:
   gamma: 0.99
   tau: 5.0e-3
 train:
-  next_z: next                # what this run was trained with (the default before it became same)
   epochs: 80
   seed: 0
+  next_z: same
   buffer_capacity: 1000000
   collect_episodes: 4
   sac_steps: 2000
