@@ -136,7 +136,7 @@ CemrlConfig CemrlConfig::fromYaml(const YAML::Node& root) {
   t.context_mode = contextModeFromString(tr.get("context_mode", toString(t.context_mode)));
   t.pearl_episodes_per_task = tr.get("pearl_episodes_per_task", t.pearl_episodes_per_task);
   t.threads = tr.get("threads", t.threads);
-  const std::string next_z = tr.get("next_z", std::string("same"));
+  const std::string next_z = tr.get("next_z", std::string(t.same_next_z ? "same" : "next"));
   require(next_z == "next" || next_z == "same",
           "train.next_z must be next or same, got '" + next_z + "'");
   t.same_next_z = next_z == "same";
