@@ -11,6 +11,7 @@ env:
   alive_bonus: 1.0            # reward += bonus every step
   contact_cost_weight: 5.0e-4 # reward -= weight * sum(clip(cfrc_ext, -1, 1)^2)
   healthy_z_range: [0.2, 1.0] # m, torso height, inclusive (model_facts.md)
+  terminate_when_unhealthy: true # false: unhealthy steps go on without the alive bonus (released default)
   reset_noise:
     qpos: 0.1                 # qpos += U(-0.1, 0.1)
     qvel: 0.1                 # qvel += 0.1 * N(0, 1)

@@ -11,6 +11,7 @@ env:
   alive_bonus: 1.0            # reward += bonus every step
   contact_cost_weight: 0.0    # reward -= weight * sum(clip(cfrc_ext, -1, 1)^2)
   healthy_z_range: [0.7, .inf] # m, torso height; healthy also needs |torso angle| < 0.2 rad, |s[2:]| < 100
+  terminate_when_unhealthy: true # false: unhealthy steps go on without the alive bonus (released default)
   reset_noise:
     qpos: 0.005               # qpos += U(-0.005, 0.005)
     qvel: 0.005               # qvel += U(-0.005, 0.005)

@@ -75,6 +75,10 @@ struct EnvConfig {
   // Torso height range (m) of the robot's healthy-state check, [low, high]; empty: the
   // robot's own (model_facts.md). Only for robots with a check (not half_cheetah).
   std::vector<double> healthy_z_range;
+  // false: an unhealthy state does not end the episode (the released env classes'
+  // default, termination_possible False), and the alive bonus is paid on healthy steps
+  // only (as gym's v3 envs), so that lying on the floor does not earn it.
+  bool terminate_when_unhealthy = true;
   // false: leave the torso's forward position (x, which grows without bound as the
   // robot runs) out of the observation. The released layout has it; a policy then
   // meets ever larger, unseen inputs exactly when it gets faster.

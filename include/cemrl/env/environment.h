@@ -23,7 +23,8 @@ namespace cemrl {
 // plus alive_bonus and minus contact_cost_weight * clippedContactForceSquares, each
 // only when its weight is non-zero. An episode ends by the time limit (truncated), by
 // divergence (truncated, diverged) or, for robots with a healthy-state check
-// (walker2d, hopper, ant), by an unhealthy state after a step (done: a real terminal).
+// (walker2d, hopper, ant), by an unhealthy state after a step (done: a real terminal;
+// with terminate_when_unhealthy false the episode goes on and only the alive bonus stops).
 class Environment {
  public:
   explicit Environment(const EnvConfig& config);
@@ -72,7 +73,7 @@ class Environment {
 
  private:
   // The task's reward plus the robot's terms; computes contact forces when weighted.
-  double reward(const StepMeasures& measures, double sum_sq_action);
+  double reward(const StepMeasures& measures, double sum_sq_action, bool healthy);
   // A commanded task with the index of its task-set twin, so that triggers treat it like
   // any other task of the set (goal velocities keep -1).
   Task withCanonicalIndex(Task task) const;

@@ -101,6 +101,7 @@ EnvConfig EnvConfig::fromYaml(const YAML::Node& env) {
   c.alive_bonus = r.get("alive_bonus", c.alive_bonus);
   c.contact_cost_weight = r.get("contact_cost_weight", c.contact_cost_weight);
   c.healthy_z_range = r.get("healthy_z_range", c.healthy_z_range);
+  c.terminate_when_unhealthy = r.get("terminate_when_unhealthy", c.terminate_when_unhealthy);
   c.observe_forward_position = r.get("observe_forward_position", c.observe_forward_position);
 
   ConfigReader noise(r.child("reset_noise"), "env.reset_noise");

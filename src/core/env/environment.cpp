@@ -188,10 +188,11 @@ const Transition& Environment::step(const Eigen::Ref<const Eigen::VectorXd>& act
     measures.pitch_velocity = (d->qpos[rooty_qpos_] - pitch_before) / dt_;
     measures.height = d->qpos[rootz_qpos_];
   }
-  t.reward = reward(measures, t.action.squaredNorm());
+  const bool healthy = robot_->healthy(sim_);
+  t.reward = reward(measures, t.action.squaredNorm(), healthy);
   // An unhealthy state is a real terminal of the MDP (done), unlike the time limit.
   // Both can hold on the same step.
-  t.done = !robot_->healthy(sim_);
+  t.done = !healthy && config_.terminate_when_unhealthy;
   t.diverged = false;
   t.truncated = t.step >= config_.episode_length;
   episode_over_ = t.done || t.truncated;
@@ -218,12 +219,14 @@ void Environment::observe() {
   observation_.tail(n - dropped_ - 1) = robot_observation_.tail(n - dropped_ - 1);
 }
 
-double Environment::reward(const StepMeasures& measures, double sum_sq_action) {
+double Environment::reward(const StepMeasures& measures, double sum_sq_action, bool healthy) {
   double r = taskReward(task_, measures, config_.ctrl_cost_weight, sum_sq_action,
                         config_.direction_reward_weight);
   // Terms with a zero weight are skipped, not added as 0, so that the half-cheetah's
   // rewards stay bit for bit what they were (and no contact forces are computed).
-  if (config_.alive_bonus != 0.0) r += config_.alive_bonus;
+  if (config_.alive_bonus != 0.0 && (healthy || config_.terminate_when_unhealthy)) {
+    r += config_.alive_bonus;
+  }
   if (config_.contact_cost_weight != 0.0) {
     r -= config_.contact_cost_weight * clippedContactForceSquares(sim_);
   }

@@ -43,6 +43,8 @@ TEST(EnvConfig, ValuesAreRead) {
   EXPECT_EQ(c.trigger.mode, TriggerMode::Time);
   EXPECT_EQ(c.trigger.max_interval_steps, 4);
   EXPECT_EQ(c.frame_skip, 5) << "missing keys keep their defaults";
+  EXPECT_TRUE(c.terminate_when_unhealthy) << "termination is on unless a config says no";
+  EXPECT_FALSE(fromText("env: {terminate_when_unhealthy: false}").terminate_when_unhealthy);
 }
 
 void expectError(const std::string& text, const std::string& mentions) {
@@ -63,6 +65,7 @@ TEST(EnvConfig, BadConfigsFailNamingTheProblem) {
   expectError("env: {tasks: {low: 3, high: 1}}", "low");
   expectError("env: {trigger: {min_interval_steps: 9, max_interval_steps: 3}}", "interval");
   expectError("env: {reset_noise: {qpos: 0.1, qacc: 1}}", "qacc");
+  expectError("env: {terminate_when_unhealthy: sometimes}", "terminate_when_unhealthy");
 }
 
 TEST(EnvConfig, MissingOrBrokenFilesFailNamingTheFile) {

@@ -63,6 +63,7 @@ TEST(HopperEnv, ShippedConfigsSayTheRobotsSettings) {
     ASSERT_EQ(c.healthy_z_range.size(), 2u);
     EXPECT_DOUBLE_EQ(c.healthy_z_range[0], 0.7);
     EXPECT_TRUE(std::isinf(c.healthy_z_range[1]) && c.healthy_z_range[1] > 0);
+    EXPECT_TRUE(c.terminate_when_unhealthy) << "cemrl.md section 6: healthy-state termination";
     EXPECT_DOUBLE_EQ(c.reset_noise_qpos, 0.005);
     EXPECT_DOUBLE_EQ(c.reset_noise_qvel, 0.005);
     EXPECT_EQ(c.reset_noise_qvel_distribution, NoiseDistribution::Uniform);
@@ -175,6 +176,32 @@ TEST(HopperEnv, UnhealthyStateEndsTheEpisodeAsATerminal) {
   EXPECT_THROW(env.step(Eigen::VectorXd::Zero(kAct)), std::logic_error);
   EXPECT_FALSE(env.reset(2).done);
   EXPECT_FALSE(env.episodeOver());
+}
+
+// The released env classes' default: the hopper left without control tips over, and
+// its episode still runs to the time limit; no step it spends fallen earns the bonus.
+TEST(HopperEnv, WithoutTerminationAFallenHopperGoesOnWithoutTheAliveBonus) {
+  EnvConfig c = testConfig();
+  c.terminate_when_unhealthy = false;
+  c.episode_length = 400;
+  Environment env(c);
+  env.reset(2, goalVelocityTask(0.8));
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(kAct);
+  int healthy_steps = 0, unhealthy_steps = 0;
+  bool fallen = false;
+  while (!env.episodeOver()) {
+    const Transition& t = env.step(zero);
+    const bool healthy = handHealthy(env.sim().model(), env.sim().data());
+    fallen = fallen || !healthy;
+    EXPECT_FALSE(t.done) << "step " << t.step;
+    EXPECT_NEAR(t.reward, -std::abs(t.forward_velocity - 0.8) + (healthy ? 1.0 : 0.0), 1e-9)
+        << "step " << t.step;
+    EXPECT_EQ(t.truncated, t.step == 400);
+    (healthy ? healthy_steps : unhealthy_steps)++;
+  }
+  EXPECT_EQ(healthy_steps + unhealthy_steps, 400) << "only the time limit ends the episode";
+  EXPECT_GT(healthy_steps, 0);
+  EXPECT_GT(unhealthy_steps, 100) << "the hopper lies on the floor for most of it";
 }
 
 TEST(HopperEnv, WithoutControlTheHopperTipsOverAndTheEpisodeEndsDone) {

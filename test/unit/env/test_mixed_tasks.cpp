@@ -221,7 +221,9 @@ TEST(MixedTasks, TimeTriggerSwitchesBetweenBaseTasks) {
   // Every ordered pair of different base tasks occurs.
   for (TaskFamily a : kMixed) {
     for (TaskFamily b : kMixed) {
-      if (a != b) EXPECT_TRUE(switches.count({a, b})) << toString(a) << " -> " << toString(b);
+      if (a != b) {
+        EXPECT_TRUE(switches.count({a, b})) << toString(a) << " -> " << toString(b);
+      }
     }
   }
 }
