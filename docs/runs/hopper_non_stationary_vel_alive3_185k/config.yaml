@@ -1,0 +1,76 @@
+# hopper-non-stationary-vel: goal velocity U[0.5, 3] m/s, re-drawn at landmarks (paper: trigger by location).
+#   reward = -|v_x - v_goal| + 1 - 1e-3 sum a^2, episode ends (done) when unhealthy (cemrl.md section 6).
+# One format for both front ends: the launch files load this file as the node's private
+# parameters, the ROS-free tools read it with yaml-cpp. Units: SI.
+env:
+  robot: hopper               # models/hopper.xml
+  episode_length: 800         # steps of 0.008 s, then truncated
+  frame_skip: 4               # physics steps (0.002 s) per env step
+  ctrl_cost_weight: 1.0e-3    # reward -= weight * sum(a^2)
+  direction_reward_weight: 1.0 # direction tasks: reward += weight * dir * v_x
+  alive_bonus: 3.0           # = tasks.high, as the released code (task_max_velocity)
+  contact_cost_weight: 0.0    # reward -= weight * sum(clip(cfrc_ext, -1, 1)^2)
+  healthy_z_range: [0.7, .inf] # m, torso height; healthy also needs |torso angle| < 0.2 rad, |s[2:]| < 100
+  reset_noise:
+    qpos: 0.005               # qpos += U(-0.005, 0.005)
+    qvel: 0.005               # qvel += U(-0.005, 0.005)
+    qvel_distribution: uniform # normal: c * N(0, 1), uniform: U(-c, c)
+  tasks:
+    family: goal_velocity
+    low: 0.5                  # m/s, goal velocities only
+    high: 3.0
+    num_train: 100
+    num_test: 30
+    seed: 1                   # train and test task sets depend on this seed only
+  trigger:
+    mode: location            # none | time | location | command
+    min_interval_steps: 250   # time trigger: steps between changes, uniform
+    max_interval_steps: 500
+    landmark_spacing: 3.0     # location trigger: m between landmarks
+    landmark_jitter: 1.5      # m, U[0, jitter] added to each spacing
+
+# Learning (cemrl_train, trainer_node). Settings of the released code (cemrl.md sec. 7)
+# except the encoder width: 200 (as PEARL) instead of 10 x input.
+# One step is 0.008 s here (0.05 s for the cheetah): the trigger intervals, the eval
+# switching and settling windows are longer in steps so that they span similar times.
+encoder:
+  hidden: [200, 200, 200]
+  num_classes: 1              # K base tasks
+  latent_dim: 1               # D
+  context_length: 10          # T transitions
+  learned_prior: false        # false: p(z|k) = N(k, prior_std^2)
+  prior_std: 0.5
+decoder:
+  hidden: [200, 200]
+  # state_dims: 14            # leading next-state dims predicted (default: all)
+reconstruction:
+  lr: 3.0e-4
+  batch_size: 256
+  max_steps: 1000             # per epoch, fewer with early stopping
+  alpha_kl: 1e-3              # weight of KL(q(z|c,k) || p(z|k))
+  beta_kl: 1e-3               # weight of KL(q(y|c) || uniform)
+  validation_fraction: 0.2    # episodes held out for early stopping
+  patience: 300               # steps without a better validation loss
+sac:
+  hidden: [300, 300, 300]
+  lr: 3.0e-4
+  gamma: 0.99
+  tau: 5.0e-3
+  # target_entropy: -3         # default: -action dimension
+train:
+  epochs: 100
+  seed: 0
+  threads: 1                  # SAC and ELBO updates: 1 or 2 threads, the same result
+  buffer_capacity: 1000000
+  collect_episodes: 10        # per epoch, each on a random training task
+  sac_steps: 2000             # per epoch
+  sac_batch_size: 256
+  checkpoint_every: 1         # epochs
+  snapshot_buffer: true       # so that --resume continues with the same data
+  next_z: same                # SAC's target uses the transition's own z
+eval:
+  episodes: 5                 # on test tasks, with task switches and again without
+  switching: {mode: time, min_interval_steps: 250, max_interval_steps: 500}
+  tolerance: 0.3              # m/s: settled after a change
+  settle_window: 25           # ticks of moving average for the settled test (0.2 s)
+  exclude_after_change: 250   # ticks after a change left out of the tracking error (2 s)
