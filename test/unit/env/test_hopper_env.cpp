@@ -188,11 +188,9 @@ TEST(HopperEnv, WithoutTerminationAFallenHopperGoesOnWithoutTheAliveBonus) {
   env.reset(2, goalVelocityTask(0.8));
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(kAct);
   int healthy_steps = 0, unhealthy_steps = 0;
-  bool fallen = false;
   while (!env.episodeOver()) {
     const Transition& t = env.step(zero);
     const bool healthy = handHealthy(env.sim().model(), env.sim().data());
-    fallen = fallen || !healthy;
     EXPECT_FALSE(t.done) << "step " << t.step;
     EXPECT_NEAR(t.reward, -std::abs(t.forward_velocity - 0.8) + (healthy ? 1.0 : 0.0), 1e-9)
         << "step " << t.step;
