@@ -18,6 +18,7 @@ struct BufferEntry {
   float reward = 0;
   bool done = false;
   float task_param = 0;
+  std::string task_name;  // ground truth, for class supervision only
 };
 
 enum class EntryStatus { Ok, Skipped, Rejected };

@@ -203,7 +203,7 @@ void TrainerNode::trainLoop() {
     for (const BufferEntry& e : batch) {
       try {
         trainer_->addTransition(e.episode, e.step, e.state, e.action, e.reward, e.next_state,
-                                e.done, e.task_param);
+                                e.done, e.task_param, e.task_name);
         ++since_update_;
       } catch (const std::exception& ex) {
         ++rejected_;

@@ -34,6 +34,7 @@ EntryStatus toBufferEntry(const Transition& msg, int obs_dim, int action_dim, ui
   out.reward = input.reward;
   out.done = msg.done;
   out.task_param = msg.task.params.empty() ? 0.0f : static_cast<float>(msg.task.params[0]);
+  out.task_name = msg.task.name;
   return EntryStatus::Ok;
 }
 

@@ -273,7 +273,9 @@ TEST_F(GraphFaults, InferenceRestartKeepsThePolicyActingAndBeliefsResume) {
   // Meanwhile the policy answered every tick on its last belief: no zeros.
   for (size_t i = gap.first; i < gap.resumed; ++i) {
     const Transition& t = loop_->transition(i);
-    if (!t.reset) EXPECT_FALSE(isZero(t.action)) << "tick " << i - gap.first << " of the gap";
+    if (!t.reset) {
+      EXPECT_FALSE(isZero(t.action)) << "tick " << i - gap.first << " of the gap";
+    }
   }
   // The restarted node starts from an empty window, which refills to T.
   const TaskBelief* first = loop_->belief(loop_->transition(gap.resumed).header.stamp);

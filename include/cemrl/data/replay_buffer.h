@@ -23,11 +23,14 @@ class ReplayBuffer {
   // Appends one transition (never a reset marker). `episode` must identify the episode
   // uniquely across all sources feeding this buffer; `step` is the transition's step in
   // it (1, 2, ...). `task_param` is ground truth for evaluation only (never training).
-  // Throws std::invalid_argument on wrong sizes or non-finite values.
+  // `base_task`: the index of the transition's base task (cheetah-mixed-tasks), read only
+  // by class supervision (reconstruction.class_supervision); -1 unknown.
+  // Throws std::invalid_argument on wrong sizes, non-finite values or a base task
+  // outside [-1, 127].
   void add(uint64_t episode, int step, const Eigen::Ref<const Eigen::VectorXf>& state,
            const Eigen::Ref<const Eigen::VectorXf>& action, float reward,
            const Eigen::Ref<const Eigen::VectorXf>& next_state, bool done,
-           float task_param = 0.0f);
+           float task_param = 0.0f, int base_task = -1);
 
   int size() const { return size_; }
   int capacity() const { return capacity_; }
@@ -63,6 +66,7 @@ class ReplayBuffer {
   uint64_t episode(int slot) const { return episode_[slot]; }
   int step(int slot) const { return step_[slot]; }
   float taskParam(int slot) const { return task_param_[slot]; }
+  int baseTask(int slot) const { return base_task_[slot]; }
 
   // Task codes z, written by relabelling (latentDim x capacity).
   Eigen::MatrixXf& latents() { return latents_; }
@@ -73,6 +77,7 @@ class ReplayBuffer {
 
   // A byte image of the whole buffer (for resuming training) and its inverse; load
   // throws std::runtime_error when the image is truncated or has other dimensions.
+  // Images written before base tasks were stored load with every base task -1.
   std::vector<uint8_t> serialize() const;
   void deserialize(const std::vector<uint8_t>& bytes);
 
@@ -93,6 +98,7 @@ class ReplayBuffer {
   std::vector<uint64_t> episode_;
   std::vector<int> step_;
   std::vector<float> task_param_;
+  std::vector<int8_t> base_task_;
   std::vector<int> prev_, next_;  // links within the episode, -1 for none
   std::unordered_map<uint64_t, int> last_slot_;  // newest stored slot of each episode
 };

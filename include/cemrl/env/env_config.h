@@ -26,6 +26,9 @@ struct TaskSetConfig {
   int start_task = -1;
 
   std::vector<TaskFamily> baseTasks() const;
+  // The family's place in baseTasks() (a task's base task, the class it is supervised
+  // with), or -1.
+  int baseTaskIndex(TaskFamily f) const;
   bool mixed() const { return base_tasks.size() > 1; }
   bool includes(TaskFamily f) const;
 };

@@ -68,9 +68,10 @@ class CemrlTrainer {
   // A transition from outside (a live topic, a bag). `episode` must be unique across
   // all sources; diverged transitions should not be added. Throws on bad sizes/values,
   // and std::logic_error in pearl mode (its context needs the task the trainer chose).
+  // task_name (a Task message's name) gives the base task for class supervision.
   void addTransition(uint64_t episode, int step, const Eigen::VectorXf& state,
                      const Eigen::VectorXf& action, float reward, const Eigen::VectorXf& next_state,
-                     bool done, float task_param);
+                     bool done, float task_param, const std::string& task_name = "");
   void saveCheckpoint();
   std::string modelPath() const;
 

@@ -25,6 +25,11 @@ struct ReconstructionConfig {
   int eval_interval = 50;        // steps between validation losses
   int reweight_interval = 50;    // steps between adaptive loss-weight updates
   bool adaptive_weights = true;
+  // Train the class head on each target's base task (ReplayBuffer::baseTask, known in
+  // simulation) instead of leaving classes to the ELBO: see Elbo. Targets without a base
+  // task (-1) keep the unsupervised terms. Inference never sees labels.
+  bool class_supervision = false;
+  double class_loss_weight = 1.0;  // of the cross-entropy -log q(base task | context)
 };
 
 struct ReconstructionStats {
@@ -80,6 +85,7 @@ class ReconstructionTrainer {
   double w_state_ = 1.0, w_reward_ = 1.0;
   std::vector<int> slots_;
   Eigen::MatrixXf contexts_, mask_, targets_, eps_;
+  std::vector<int> labels_;
 };
 
 }  // namespace cemrl

@@ -21,6 +21,7 @@ ReplayBuffer::ReplayBuffer(int capacity, int obs_dim, int action_dim, int latent
   episode_.assign(capacity, 0);
   step_.assign(capacity, 0);
   task_param_.assign(capacity, 0.0f);
+  base_task_.assign(capacity, -1);
   prev_.assign(capacity, -1);
   next_.assign(capacity, -1);
 }
@@ -28,7 +29,7 @@ ReplayBuffer::ReplayBuffer(int capacity, int obs_dim, int action_dim, int latent
 void ReplayBuffer::add(uint64_t episode, int step, const Eigen::Ref<const Eigen::VectorXf>& state,
                        const Eigen::Ref<const Eigen::VectorXf>& action, float reward,
                        const Eigen::Ref<const Eigen::VectorXf>& next_state, bool done,
-                       float task_param) {
+                       float task_param, int base_task) {
   if (state.size() != obs_dim_ || next_state.size() != obs_dim_ || action.size() != action_dim_) {
     throw std::invalid_argument("ReplayBuffer::add: expected state/next_state of " +
                                 std::to_string(obs_dim_) + " and action of " +
@@ -42,6 +43,10 @@ void ReplayBuffer::add(uint64_t episode, int step, const Eigen::Ref<const Eigen:
     throw std::invalid_argument("ReplayBuffer::add: non-finite values");
   }
   if (step < 1) throw std::invalid_argument("ReplayBuffer::add: step must be >= 1");
+  if (base_task < -1 || base_task > 127) {
+    throw std::invalid_argument("ReplayBuffer::add: base task " + std::to_string(base_task) +
+                                " is not in [-1, 127]");
+  }
   const int s = head_;
   if (size_ == capacity_) {
     // Overwriting the oldest transition: unlink it from its episode.
@@ -67,6 +72,7 @@ void ReplayBuffer::add(uint64_t episode, int step, const Eigen::Ref<const Eigen:
   episode_[s] = episode;
   step_[s] = step;
   task_param_[s] = task_param;
+  base_task_[s] = static_cast<int8_t>(base_task);
   head_ = (head_ + 1) % capacity_;
   if (size_ < capacity_) ++size_;
   ++total_added_;
@@ -171,7 +177,8 @@ void ReplayBuffer::rebuildEpisodeIndex() {
 
 // ---------------------------------------------------------------- snapshot
 namespace {
-constexpr uint32_t kSnapshotMagic = 0x43524250;  // "PBRC"
+constexpr uint32_t kSnapshotMagicV1 = 0x43524250;  // "PBRC": without base tasks
+constexpr uint32_t kSnapshotMagic = 0x32524250;    // "PBR2": base task column added
 
 struct Writer {
   std::vector<uint8_t>& out;
@@ -219,6 +226,7 @@ std::vector<uint8_t> ReplayBuffer::serialize() const {
   w.raw(episode_.data(), sizeof(uint64_t) * n);
   w.raw(step_.data(), sizeof(int) * n);
   w.raw(task_param_.data(), sizeof(float) * n);
+  w.raw(base_task_.data(), n);
   w.raw(prev_.data(), sizeof(int) * n);
   w.raw(next_.data(), sizeof(int) * n);
   return out;
@@ -226,7 +234,8 @@ std::vector<uint8_t> ReplayBuffer::serialize() const {
 
 void ReplayBuffer::deserialize(const std::vector<uint8_t>& bytes) {
   Reader r{bytes};
-  if (r.value<uint32_t>() != kSnapshotMagic) {
+  const auto magic = r.value<uint32_t>();
+  if (magic != kSnapshotMagic && magic != kSnapshotMagicV1) {
     throw std::runtime_error("not a replay buffer snapshot");
   }
   const int dims[4] = {r.value<int>(), r.value<int>(), r.value<int>(), r.value<int>()};
@@ -260,6 +269,7 @@ void ReplayBuffer::deserialize(const std::vector<uint8_t>& bytes) {
   r.raw(tmp.episode_.data(), sizeof(uint64_t) * n);
   r.raw(tmp.step_.data(), sizeof(int) * n);
   r.raw(tmp.task_param_.data(), sizeof(float) * n);
+  if (magic == kSnapshotMagic) r.raw(tmp.base_task_.data(), n);
   r.raw(tmp.prev_.data(), sizeof(int) * n);
   r.raw(tmp.next_.data(), sizeof(int) * n);
   for (int i = 0; i < size; ++i) {
@@ -269,6 +279,9 @@ void ReplayBuffer::deserialize(const std::vector<uint8_t>& bytes) {
     }
     // add() stores steps >= 1 only; contexts compute step - 1.
     if (tmp.step_[i] < 1) throw std::runtime_error("replay buffer snapshot is corrupted (steps)");
+    if (tmp.base_task_[i] < -1) {
+      throw std::runtime_error("replay buffer snapshot is corrupted (base tasks)");
+    }
   }
   if (r.pos != bytes.size()) throw std::runtime_error("replay buffer snapshot has trailing bytes");
   tmp.size_ = size;

@@ -50,6 +50,12 @@ std::vector<TaskFamily> TaskSetConfig::baseTasks() const {
   return base_tasks.empty() ? std::vector<TaskFamily>{family} : base_tasks;
 }
 
+int TaskSetConfig::baseTaskIndex(TaskFamily f) const {
+  const auto all = baseTasks();
+  const auto it = std::find(all.begin(), all.end(), f);
+  return it == all.end() ? -1 : static_cast<int>(it - all.begin());
+}
+
 bool TaskSetConfig::includes(TaskFamily f) const {
   const auto all = baseTasks();
   return std::find(all.begin(), all.end(), f) != all.end();

@@ -99,11 +99,15 @@ CemrlConfig CemrlConfig::fromYaml(const YAML::Node& root) {
   rc.eval_interval = rec.get("eval_interval", rc.eval_interval);
   rc.reweight_interval = rec.get("reweight_interval", rc.reweight_interval);
   rc.adaptive_weights = rec.get("adaptive_weights", rc.adaptive_weights);
+  rc.class_supervision = rec.get("class_supervision", rc.class_supervision);
+  rc.class_loss_weight = rec.get("class_loss_weight", rc.class_loss_weight);
   rec.finish();
   require(rc.lr > 0 && rc.batch_size >= 1 && rc.batch_size <= kMaxBatch && rc.max_steps >= 0 &&
               rc.eval_interval >= 1 && rc.reweight_interval >= 1 && rc.validation_fraction >= 0 &&
               rc.validation_fraction < 1,
           "reconstruction: lr > 0, batch_size >= 1, intervals >= 1, validation_fraction in [0, 1)");
+  require(rc.class_loss_weight >= 0 && std::isfinite(rc.class_loss_weight),
+          "reconstruction.class_loss_weight must be a finite value >= 0");
 
   ConfigReader sac(top.child("sac"), "sac");
   std::vector<int> sac_hidden = widths(sac, "hidden", {300, 300, 300});
@@ -183,6 +187,17 @@ CemrlConfig CemrlConfig::fromYaml(const YAML::Node& root) {
             "train.context_mode pearl needs a stationary environment (env.trigger.mode: "
             "none): a context from other episodes says nothing about a task that changes");
     require(!c.ablation.active(), "train.context_mode pearl is not combined with z ablations");
+  }
+
+  if (rc.class_supervision) {
+    // One class per base task, the label being the base task's place in env.tasks.base_tasks.
+    const size_t base_tasks = c.env.tasks.baseTasks().size();
+    require(c.env.tasks.mixed() && static_cast<size_t>(c.encoder.num_classes) == base_tasks,
+            "reconstruction.class_supervision labels each transition with its base task: it "
+            "needs env.tasks.base_tasks with as many entries as encoder.num_classes (" +
+                std::to_string(c.encoder.num_classes) + "), got " + std::to_string(base_tasks));
+    require(t.context_mode == ContextMode::Cemrl,
+            "reconstruction.class_supervision is not combined with train.context_mode pearl");
   }
 
   std::ostringstream text;

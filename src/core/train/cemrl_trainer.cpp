@@ -101,7 +101,8 @@ double CemrlTrainer::collectPearl(int episodes, int steps) {
         if (t->diverged) break;  // its next_state is not a real successor: drop it
         buffer_->add(episode, t->step, t->state.cast<float>(), t->action.cast<float>(),
                      static_cast<float>(t->reward), t->next_state.cast<float>(), t->done,
-                     static_cast<float>(t->task.params[0]));
+                     static_cast<float>(t->task.params[0]),
+                     config_.env.tasks.baseTaskIndex(t->task.family));
         ++model_->env_steps;
       }
       total += episode_return;
@@ -135,7 +136,8 @@ double CemrlTrainer::collect(int episodes, int steps) {
       if (t->diverged) break;  // its next_state is not a real successor: drop it
       buffer_->add(episode, t->step, t->state.cast<float>(), t->action.cast<float>(),
                    static_cast<float>(t->reward), t->next_state.cast<float>(), t->done,
-                   static_cast<float>(t->task.params[0]));
+                   static_cast<float>(t->task.params[0]),
+                   config_.env.tasks.baseTaskIndex(t->task.family));
       inference.observe(t->state.cast<float>(), t->action.cast<float>(),
                         static_cast<float>(t->reward), t->next_state.cast<float>());
       ++model_->env_steps;
@@ -182,13 +184,21 @@ EpochLog CemrlTrainer::runEpoch() {
 
 void CemrlTrainer::addTransition(uint64_t episode, int step, const Eigen::VectorXf& state,
                                  const Eigen::VectorXf& action, float reward,
-                                 const Eigen::VectorXf& next_state, bool done, float task_param) {
+                                 const Eigen::VectorXf& next_state, bool done, float task_param,
+                                 const std::string& task_name) {
   if (pearl()) {
     throw std::logic_error(
         "train.context_mode pearl: transitions from outside carry no task "
         "the trainer chose; pearl mode trains from its own collection only");
   }
-  buffer_->add(episode, step, state, action, reward, next_state, done, task_param);
+  // The base task from the task's name (ground truth the sim publishes), for class
+  // supervision; an unknown or missing name leaves the transition unlabelled.
+  int base_task = -1;
+  try {
+    if (!task_name.empty()) base_task = config_.env.tasks.baseTaskIndex(taskFamilyFromString(task_name));
+  } catch (const std::invalid_argument&) {
+  }
+  buffer_->add(episode, step, state, action, reward, next_state, done, task_param, base_task);
   ++model_->env_steps;
 }
 

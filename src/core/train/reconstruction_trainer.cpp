@@ -26,7 +26,7 @@ ReconstructionTrainer::ReconstructionTrainer(const ReconstructionConfig& config,
     : config_(config),
       encoder_(encoder),
       decoder_(decoder),
-      elbo_(config.alpha_kl, config.beta_kl),
+      elbo_(config.alpha_kl, config.beta_kl, config.class_loss_weight),
       params_(jointParams(encoder, decoder)),
       adam_(params_, config.lr) {}
 
@@ -92,8 +92,12 @@ ElboTerms ReconstructionTrainer::batchLoss(const ReplayBuffer& buffer, const Nor
   normalizer.apply(targets_);
   eps_.resize(KD, static_cast<Eigen::Index>(slots.size()));
   nn::fillNormal(eps_, rng);
+  if (config_.class_supervision) {
+    labels_.resize(slots.size());
+    for (size_t b = 0; b < slots.size(); ++b) labels_[b] = buffer.baseTask(slots[b]);
+  }
   return elbo_.compute(encoder_, decoder_, contexts_, mask_, targets_, eps_, w_state_, w_reward_,
-                       with_gradients);
+                       with_gradients, config_.class_supervision ? &labels_ : nullptr);
 }
 
 ReconstructionStats ReconstructionTrainer::train(const ReplayBuffer& buffer,

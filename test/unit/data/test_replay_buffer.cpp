@@ -1,5 +1,7 @@
 // Replay buffer: exact T-step contexts at episode boundaries, ring overwrite, next
 // slots, sampling, snapshots.
+#include <cstring>
+
 #include <gtest/gtest.h>
 
 #include "cemrl/data/replay_buffer.h"
@@ -117,6 +119,8 @@ TEST(ReplayBuffer, RejectsBadTransitions) {
   EXPECT_THROW(buffer.add(1, 1, s, Eigen::VectorXf::Zero(2), 0.0f, s, false), std::invalid_argument);
   EXPECT_THROW(buffer.add(1, 1, s, a, std::nanf(""), s, false), std::invalid_argument);
   EXPECT_THROW(buffer.add(1, 0, s, a, 0.0f, s, false), std::invalid_argument);
+  EXPECT_THROW(buffer.add(1, 1, s, a, 0.0f, s, false, 0.0f, -2), std::invalid_argument);
+  EXPECT_THROW(buffer.add(1, 1, s, a, 0.0f, s, false, 0.0f, 128), std::invalid_argument);
   EXPECT_EQ(buffer.size(), 0);
 }
 
@@ -141,6 +145,30 @@ TEST(ReplayBuffer, SnapshotRoundTripAndRefusals) {
   addEpisode(target, 9, 2);
   EXPECT_THROW(target.deserialize(cut), std::runtime_error);
   EXPECT_EQ(target.size(), 2) << "a refused snapshot leaves the buffer as it was";
+}
+
+// Class supervision reads the base task of every transition, also after a resume; a
+// snapshot written before the column existed (magic "PBRC") still loads, base tasks -1.
+TEST(ReplayBuffer, BaseTasksSurviveSnapshotsAndOldImagesLoad) {
+  ReplayBuffer buffer(8, 2, 1, 1);
+  const Eigen::VectorXf s = Eigen::VectorXf::Zero(2), a = Eigen::VectorXf::Zero(1);
+  for (int t = 1; t <= 8; ++t) buffer.add(1, t, s, a, 0.0f, s, false, 0.0f, t % 3 - 1);
+  ReplayBuffer copy(8, 2, 1, 1);
+  copy.deserialize(buffer.serialize());
+  for (int i = 0; i < 8; ++i) EXPECT_EQ(copy.baseTask(i), (i + 1) % 3 - 1) << "slot " << i;
+
+  // The old layout: the same image without the base-task bytes (after task_param).
+  std::vector<uint8_t> old = buffer.serialize();
+  const size_t n = 8, header = 4 + 6 * 4 + 8;
+  const size_t base_at = header + (2 + 1 + 2 + 1) * 4 * n + 4 * n + n + 8 * n + 4 * n + 4 * n;
+  old.erase(old.begin() + static_cast<long>(base_at), old.begin() + static_cast<long>(base_at + n));
+  const uint32_t v1 = 0x43524250;
+  std::memcpy(old.data(), &v1, sizeof v1);
+  ReplayBuffer from_old(8, 2, 1, 1);
+  from_old.deserialize(old);
+  EXPECT_EQ(from_old.size(), 8);
+  EXPECT_EQ(from_old.step(7), 8);
+  for (int i = 0; i < 8; ++i) EXPECT_EQ(from_old.baseTask(i), -1);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 // The epoch loop end to end on a tiny problem: determinism, checkpoints, resume.
 #include <filesystem>
 #include <fstream>
+#include <set>
 
 #include <gtest/gtest.h>
 
@@ -267,6 +268,80 @@ TEST(CemrlConfig, RejectsUnknownSectionsAndKeys) {
   EXPECT_EQ(c.encoder.input_dim, 47);
   EXPECT_EQ(c.sac.obs_dim, 20);
   EXPECT_EQ(c.decoder.state_dims, 20);
+}
+
+const char* kMixedTasks = "env: {episode_length: 30, trigger: {mode: time, min_interval_steps: 8, "
+                          "max_interval_steps: 12}, tasks: {base_tasks: [goal_velocity, rollover, "
+                          "stand_up], num_train: 3, num_test: 2}}\n";
+
+// reconstruction.class_supervision: every collected transition carries its base task (the
+// family's place in base_tasks, also after a time trigger switched the task inside the
+// episode), transitions from outside get theirs from the task name, and the labelled
+// run learns otherwise as the plain one does, deterministically.
+TEST(CemrlTrainer, ClassSupervisionLabelsEveryTransitionWithItsBaseTask) {
+  const std::string text = std::string(kMixedTasks) + R"(
+encoder: {hidden: [16], context_length: 4, num_classes: 3}
+decoder: {hidden: [16]}
+reconstruction: {batch_size: 32, max_steps: 30, eval_interval: 10, patience: 20, class_supervision: true}
+sac: {hidden: [16, 16]}
+train: {epochs: 2, seed: 5, buffer_capacity: 1000, collect_episodes: 2, sac_steps: 20, sac_batch_size: 32}
+eval: {episodes: 1, episode_length: 30}
+)";
+  const CemrlConfig config = CemrlConfig::fromText(text);
+  ASSERT_TRUE(config.reconstruction.class_supervision);
+  CemrlTrainer a(config, freshDir("labels_a"));
+  a.runEpoch();
+  const ReplayBuffer& buffer = a.buffer();
+  ASSERT_EQ(buffer.size(), 60);
+  std::set<int> seen;
+  for (int i = 0; i < buffer.size(); ++i) {
+    const int base = buffer.baseTask(buffer.slot(i));
+    seen.insert(base);
+    // The stored task parameter tells the base task apart: stand-up 0, rollover +-1,
+    // goal velocities in [0.5, 3] other than 1.
+    const float p = buffer.taskParam(buffer.slot(i));
+    if (p == 0.0f) EXPECT_EQ(base, 2) << "slot " << i;
+    if (p == -1.0f) EXPECT_EQ(base, 1) << "slot " << i;
+    if (p != 0.0f && p != 1.0f && p != -1.0f) EXPECT_EQ(base, 0) << "slot " << i;
+  }
+  EXPECT_GE(seen.size(), 2u);
+  EXPECT_EQ(seen.count(-1), 0u) << "collected transitions are all labelled";
+
+  const Eigen::VectorXf s = Eigen::VectorXf::Zero(20), act = Eigen::VectorXf::Zero(6);
+  a.addTransition(9001, 1, s, act, 0.0f, s, false, 0.0f, "stand_up");
+  a.addTransition(9001, 2, s, act, 0.0f, s, false, 1.0f, "rollover");
+  a.addTransition(9001, 3, s, act, 0.0f, s, false, 2.0f, "goal_direction");  // not a base task
+  a.addTransition(9001, 4, s, act, 0.0f, s, false, 2.0f, "no_such_task");
+  a.addTransition(9001, 5, s, act, 0.0f, s, false, 2.0f);
+  const int n = buffer.size();
+  EXPECT_EQ(buffer.baseTask(buffer.slot(n - 5)), 2);
+  EXPECT_EQ(buffer.baseTask(buffer.slot(n - 4)), 1);
+  for (int i = n - 3; i < n; ++i) EXPECT_EQ(buffer.baseTask(buffer.slot(i)), -1);
+
+  CemrlTrainer b(config, freshDir("labels_b"));
+  b.runEpoch();
+  CemrlTrainer c(config, freshDir("labels_c"));
+  c.runEpoch();
+  EXPECT_EQ(allWeights(b.model()), allWeights(c.model()));
+}
+
+TEST(CemrlConfig, ClassSupervisionNeedsOneClassPerBaseTask) {
+  const std::string mixed = kMixedTasks;
+  EXPECT_NO_THROW(CemrlConfig::fromText(
+      mixed + "encoder: {num_classes: 3}\nreconstruction: {class_supervision: true, "
+              "class_loss_weight: 0.5}\n"));
+  for (const std::string& bad :
+       {mixed + "encoder: {num_classes: 2}\nreconstruction: {class_supervision: true}\n",
+        std::string("encoder: {num_classes: 1}\nreconstruction: {class_supervision: true}\n"),
+        mixed + "encoder: {num_classes: 3}\nreconstruction: {class_loss_weight: -1}\n"}) {
+    try {
+      CemrlConfig::fromText(bad);
+      ADD_FAILURE() << "accepted:\n" << bad;
+    } catch (const std::invalid_argument& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("reconstruction.class_"), std::string::npos) << what;
+    }
+  }
 }
 
 }  // namespace

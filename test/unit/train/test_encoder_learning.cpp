@@ -37,10 +37,11 @@ double spearman(const std::vector<double>& a, const std::vector<double>& b) {
 }
 
 // `repeats` rounds of one episode per task, uniform random actions; each transition's
-// task parameter is its task's first parameter.
+// task parameter is its task's first parameter, its base task the family's place in the
+// config's base tasks. Episodes are numbered from first_episode on.
 void collectRandom(Environment& env, const std::vector<Task>& tasks, int repeats,
-                   std::mt19937_64& rng, ReplayBuffer& buffer) {
-  uint64_t episode = 0;
+                   std::mt19937_64& rng, ReplayBuffer& buffer, uint64_t first_episode = 1) {
+  uint64_t episode = first_episode - 1;
   Eigen::VectorXd action(env.actionDim());
   for (int repeat = 0; repeat < repeats; ++repeat) {
     for (const Task& task : tasks) {
@@ -50,7 +51,7 @@ void collectRandom(Environment& env, const std::vector<Task>& tasks, int repeats
         const Transition& t = env.step(action);
         buffer.add(episode, t.step, t.state.cast<float>(), t.action.cast<float>(),
                    static_cast<float>(t.reward), t.next_state.cast<float>(), t.done,
-                   static_cast<float>(task.params[0]));
+                   static_cast<float>(task.params[0]), env.config().tasks.baseTaskIndex(task.family));
       }
     }
   }
@@ -129,20 +130,12 @@ struct ClassStudyResult {
   std::vector<float> z;
 };
 
-// Settings of the shipped direction and mixed-task configs (alpha_KL = beta_KL = 1e-2,
-// prior N(k, 0.5^2)), small nets as above, early stopping on as in training.
-ClassStudyResult trainClassStudy(const ReplayBuffer& buffer, int num_classes, int max_steps,
-                                 int seed, std::mt19937_64& rng) {
-  Normalizer normalizer(buffer.featureDim());
-  normalizer.fit(buffer);
-  std::mt19937_64 init(seed + 1);
-  GmmEncoder<float> encoder(smallEncoder(buffer.featureDim(), num_classes), init);
-  Decoder<float> decoder(smallDecoder(buffer), init);
-  ReconstructionConfig rc = fastReconstruction(max_steps);
-  rc.alpha_kl = rc.beta_kl = 1e-2;
-  ReconstructionTrainer trainer(rc, encoder, decoder);
-  ClassStudyResult result;
-  result.stats = trainer.train(buffer, normalizer, rng);
+// The most likely class and its z for every full window of `buffer`.
+void classifyWindows(GmmEncoder<float>& encoder, const Normalizer& normalizer,
+                     const ReplayBuffer& buffer, ClassStudyResult& result) {
+  result.slots.clear();
+  result.classes.clear();
+  result.z.clear();
   const int full_window = encoder.config().context_length + 1;  // steps before a full window
   for (int i = 0; i < buffer.size(); ++i) {
     if (buffer.step(buffer.slot(i)) >= full_window) result.slots.push_back(buffer.slot(i));
@@ -156,6 +149,32 @@ ClassStudyResult trainClassStudy(const ReplayBuffer& buffer, int num_classes, in
     result.classes.push_back(k);
     result.z.push_back(encoder.means()(k, static_cast<Eigen::Index>(b)));
   }
+}
+
+// KL weights of the shipped direction config (alpha_KL = beta_KL = 1e-2) unless given,
+// prior N(k, 0.5^2), small nets as above, early stopping on as in training.
+struct KlWeights {
+  double alpha = 1e-2, beta = 1e-2;
+  bool class_supervision = false;
+  double class_loss_weight = 1.0;
+};
+
+ClassStudyResult trainClassStudy(const ReplayBuffer& buffer, int num_classes, int max_steps,
+                                 int seed, std::mt19937_64& rng, KlWeights kl = {}) {
+  Normalizer normalizer(buffer.featureDim());
+  normalizer.fit(buffer);
+  std::mt19937_64 init(seed + 1);
+  GmmEncoder<float> encoder(smallEncoder(buffer.featureDim(), num_classes), init);
+  Decoder<float> decoder(smallDecoder(buffer), init);
+  ReconstructionConfig rc = fastReconstruction(max_steps);
+  rc.alpha_kl = kl.alpha;
+  rc.beta_kl = kl.beta;
+  rc.class_supervision = kl.class_supervision;
+  rc.class_loss_weight = kl.class_loss_weight;
+  ReconstructionTrainer trainer(rc, encoder, decoder);
+  ClassStudyResult result;
+  result.stats = trainer.train(buffer, normalizer, rng);
+  classifyWindows(encoder, normalizer, buffer, result);
   return result;
 }
 
@@ -268,7 +287,7 @@ TEST(EncoderLearning, DISABLED_DirectionClassesOnPolicyData) {
 // rollover forward and backward, stand-up (twice, so each base task has a third of the
 // episodes). Per seed: each base task's windows per class; the base tasks count as
 // separated when their majority classes differ and hold >= 80 % of each one's windows.
-void mixedTaskClassStudy(int episodes_per_base_task, int max_steps) {
+void mixedTaskClassStudy(int episodes_per_base_task, int max_steps, KlWeights kl = {}) {
   EnvConfig ec;
   ec.episode_length = 100;
   ec.trigger.mode = TriggerMode::None;
@@ -282,14 +301,16 @@ void mixedTaskClassStudy(int episodes_per_base_task, int max_steps) {
   const char* base_name[] = {"goal velocity", "rollover", "stand-up"};
   const int repeats = episodes_per_base_task / 2;
   int separated = 0;
-  std::printf("%d episodes per base task, at most %d ELBO steps\n", episodes_per_base_task,
-              max_steps);
+  std::printf("%d episodes per base task, at most %d ELBO steps, alpha_KL %g, beta_KL %g",
+              episodes_per_base_task, max_steps, kl.alpha, kl.beta);
+  if (kl.class_supervision) std::printf(", class supervision weight %g", kl.class_loss_weight);
+  std::printf("\n");
   for (int seed = 1; seed <= 8; ++seed) {
     ReplayBuffer buffer(static_cast<int>(tasks.size()) * 100 * repeats, env.observationDim(),
                         env.actionDim(), 1);
     std::mt19937_64 rng(seed);
     collectRandom(env, tasks, repeats, rng, buffer);
-    const ClassStudyResult r = trainClassStudy(buffer, 3, max_steps, seed, rng);
+    const ClassStudyResult r = trainClassStudy(buffer, 3, max_steps, seed, rng, kl);
     double share[3][3] = {}, count[3] = {};
     for (size_t b = 0; b < r.slots.size(); ++b) {
       // collectRandom numbers episodes from 1, going through the tasks in order.
@@ -318,6 +339,71 @@ void mixedTaskClassStudy(int episodes_per_base_task, int max_steps) {
 TEST(EncoderLearning, DISABLED_MixedTaskClassesManySeeds) {
   mixedTaskClassStudy(60, 1500);
   mixedTaskClassStudy(60, 6000);
+}
+
+// Information about the base task costs alpha_KL in z and beta_KL in y: with beta << alpha
+// a class per base task is the cheaper code, yet the ELBO still pairs rollover with
+// stand-up (it stays a question of optimisation, not of the objective's weights).
+TEST(EncoderLearning, DISABLED_MixedTaskClassesKlWeights) {
+  for (KlWeights kl : {KlWeights{1e-1, 1e-3}, KlWeights{1.0, 1e-3}, KlWeights{1e-1, 0.0}}) {
+    mixedTaskClassStudy(60, 1500, kl);
+  }
+}
+
+// reconstruction.class_supervision, a real learning check in CI time: trained on random-
+// action episodes of the three base tasks with their base-task labels, the belief's most
+// likely class must name the base task of new episodes (no labels at inference) for
+// >= 90 % of each base task's full windows.
+TEST(EncoderLearning, ClassSupervisionSeparatesMixedBaseTasks) {
+  EnvConfig ec;
+  ec.episode_length = 60;
+  ec.trigger.mode = TriggerMode::None;
+  ec.tasks.family = TaskFamily::GoalVelocity;
+  ec.tasks.base_tasks = {TaskFamily::GoalVelocity, TaskFamily::Rollover, TaskFamily::StandUp};
+  Environment env(ec);
+  const std::vector<Task> tasks = {goalVelocityTask(1.5), goalVelocityTask(2.5), rolloverTask(1.0),
+                                   rolloverTask(-1.0),    standUpTask(),         standUpTask()};
+  std::mt19937_64 rng(4);
+  ReplayBuffer train(static_cast<int>(tasks.size()) * 60 * 20, env.observationDim(),
+                     env.actionDim(), 1);
+  collectRandom(env, tasks, 20, rng, train);
+  ReplayBuffer test(static_cast<int>(tasks.size()) * 60 * 3, env.observationDim(),
+                    env.actionDim(), 1);
+  collectRandom(env, tasks, 3, rng, test, 1001);
+
+  Normalizer normalizer(train.featureDim());
+  normalizer.fit(train);
+  std::mt19937_64 init(5);
+  GmmEncoder<float> encoder(smallEncoder(train.featureDim(), 3), init);
+  Decoder<float> decoder(smallDecoder(train), init);
+  ReconstructionConfig rc = fastReconstruction(1500);
+  rc.alpha_kl = rc.beta_kl = 1e-2;
+  rc.class_supervision = true;
+  ReconstructionTrainer trainer(rc, encoder, decoder);
+  const ReconstructionStats stats = trainer.train(train, normalizer, rng);
+  std::printf("%d ELBO steps, class cross-entropy %.3f\n", stats.steps, stats.kl_y);
+
+  ClassStudyResult r;
+  classifyWindows(encoder, normalizer, test, r);
+  double right[3] = {}, count[3] = {};
+  for (size_t b = 0; b < r.slots.size(); ++b) {
+    const int base = test.baseTask(r.slots[b]);
+    right[base] += r.classes[b] == base;
+    count[base] += 1;
+  }
+  std::printf("windows on their base task's class: goal velocity %.0f %%, rollover %.0f %%, "
+              "stand-up %.0f %%\n",
+              100 * right[0] / count[0], 100 * right[1] / count[1], 100 * right[2] / count[2]);
+  for (int base = 0; base < 3; ++base) {
+    ASSERT_GT(count[base], 0);
+    EXPECT_GE(right[base] / count[base], 0.9)
+        << "base task " << base << ": " << right[base] << " of " << count[base] << " windows";
+  }
+}
+
+TEST(EncoderLearning, DISABLED_MixedTaskClassesWithSupervision) {
+  mixedTaskClassStudy(60, 1500, KlWeights{1e-2, 1e-2, true, 1e-2});  // the released code's weight
+  mixedTaskClassStudy(60, 1500, KlWeights{1e-2, 1e-2, true});
 }
 
 }  // namespace
