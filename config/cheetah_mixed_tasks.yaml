@@ -51,6 +51,11 @@ reconstruction:
   beta_kl: 1e-2               # weight of KL(q(y|c) || uniform)
   validation_fraction: 0.2    # episodes held out for early stopping
   patience: 300               # steps without a better validation loss
+  # true: the class head learns each transition's base task from its label (known in
+  # simulation) instead of from the ELBO alone, which codes rollover and stand-up in one
+  # class (README, class supervision). Inference never sees labels.
+  class_supervision: false
+  class_loss_weight: 1.0      # of the cross-entropy -log q(base task | context)
 sac:
   hidden: [300, 300, 300]
   lr: 3.0e-4
