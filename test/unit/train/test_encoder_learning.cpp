@@ -287,16 +287,22 @@ TEST(EncoderLearning, DISABLED_DirectionClassesOnPolicyData) {
 // rollover forward and backward, stand-up (twice, so each base task has a third of the
 // episodes). Per seed: each base task's windows per class; the base tasks count as
 // separated when their majority classes differ and hold >= 80 % of each one's windows.
-void mixedTaskClassStudy(int episodes_per_base_task, int max_steps, KlWeights kl = {}) {
+EnvConfig mixedTaskEnv(int episode_length) {
   EnvConfig ec;
-  ec.episode_length = 100;
+  ec.episode_length = episode_length;
   ec.trigger.mode = TriggerMode::None;
   ec.tasks.family = TaskFamily::GoalVelocity;
   ec.tasks.base_tasks = {TaskFamily::GoalVelocity, TaskFamily::Rollover, TaskFamily::StandUp};
-  Environment env(ec);
-  const std::vector<Task> tasks = {goalVelocityTask(1.5), goalVelocityTask(2.5),
-                                   rolloverTask(1.0),     rolloverTask(-1.0),
-                                   standUpTask(),         standUpTask()};
+  return ec;
+}
+
+const std::vector<Task> kMixedStudyTasks = {goalVelocityTask(1.5), goalVelocityTask(2.5),
+                                            rolloverTask(1.0),     rolloverTask(-1.0),
+                                            standUpTask(),         standUpTask()};
+
+void mixedTaskClassStudy(int episodes_per_base_task, int max_steps, KlWeights kl = {}) {
+  Environment env(mixedTaskEnv(100));
+  const std::vector<Task>& tasks = kMixedStudyTasks;
   const int base_of_task[] = {0, 0, 1, 1, 2, 2};
   const char* base_name[] = {"goal velocity", "rollover", "stand-up"};
   const int repeats = episodes_per_base_task / 2;
@@ -355,14 +361,8 @@ TEST(EncoderLearning, DISABLED_MixedTaskClassesKlWeights) {
 // likely class must name the base task of new episodes (no labels at inference) for
 // >= 90 % of each base task's full windows.
 TEST(EncoderLearning, ClassSupervisionSeparatesMixedBaseTasks) {
-  EnvConfig ec;
-  ec.episode_length = 60;
-  ec.trigger.mode = TriggerMode::None;
-  ec.tasks.family = TaskFamily::GoalVelocity;
-  ec.tasks.base_tasks = {TaskFamily::GoalVelocity, TaskFamily::Rollover, TaskFamily::StandUp};
-  Environment env(ec);
-  const std::vector<Task> tasks = {goalVelocityTask(1.5), goalVelocityTask(2.5), rolloverTask(1.0),
-                                   rolloverTask(-1.0),    standUpTask(),         standUpTask()};
+  Environment env(mixedTaskEnv(60));
+  const std::vector<Task>& tasks = kMixedStudyTasks;
   std::mt19937_64 rng(4);
   ReplayBuffer train(static_cast<int>(tasks.size()) * 60 * 20, env.observationDim(),
                      env.actionDim(), 1);
