@@ -1,5 +1,6 @@
 # hopper-non-stationary-vel: goal velocity U[0.5, 3] m/s, re-drawn at landmarks (paper: trigger by location).
-#   reward = -|v_x - v_goal| + 1 - 1e-3 sum a^2, episode ends (done) when unhealthy (cemrl.md section 6).
+#   reward = -|v_x - v_goal| + alive_bonus - 1e-3 sum a^2, episode ends (done) when unhealthy
+#   (cemrl.md section 6 writes the bonus as +1; see alive_bonus below).
 # One format for both front ends: the launch files load this file as the node's private
 # parameters, the ROS-free tools read it with yaml-cpp. Units: SI.
 env:
@@ -8,7 +9,12 @@ env:
   frame_skip: 4               # physics steps (0.002 s) per env step
   ctrl_cost_weight: 1.0e-3    # reward -= weight * sum(a^2)
   direction_reward_weight: 1.0 # direction tasks: reward += weight * dir * v_x
-  alive_bonus: 1.0            # reward += bonus every step
+  # reward += bonus every healthy step. 3 = tasks.high, as the released code's hopper
+  # (alive bonus = task_max_velocity): standing still then never pays less than 0 per
+  # step, so falling early never pays more than moving. With 1 our hopper and walker
+  # learned to fall within a few dozen steps (46k and 2.8k steps); with 3 they hop and
+  # walk (docs/runs/*_alive3_*: 185k / 165k steps, about 270 of 800 steps per episode).
+  alive_bonus: 3.0
   contact_cost_weight: 0.0    # reward -= weight * sum(clip(cfrc_ext, -1, 1)^2)
   healthy_z_range: [0.7, .inf] # m, torso height; healthy also needs |torso angle| < 0.2 rad, |s[2:]| < 100
   terminate_when_unhealthy: true # false: unhealthy steps go on without the alive bonus (released default)
@@ -31,7 +37,9 @@ env:
     landmark_jitter: 1.5      # m, U[0, jitter] added to each spacing
 
 # Learning (cemrl_train, trainer_node). Settings of the released code (cemrl.md sec. 7)
-# except the encoder width: 200 (as PEARL) instead of 10 x input.
+# except the encoder width: 200 (as PEARL) instead of 10 x input, and the cheetah runs'
+# wall-clock schedule: 10 episodes per epoch for the same 2,000 SAC updates, at most 1,000
+# reconstruction steps (the schedule of the runs in docs/runs/).
 # One step is 0.008 s here (0.05 s for the cheetah): the trigger intervals, the eval
 # switching and settling windows are longer in steps so that they span similar times.
 encoder:
@@ -47,11 +55,11 @@ decoder:
 reconstruction:
   lr: 3.0e-4
   batch_size: 256
-  max_steps: 5000             # per epoch, fewer with early stopping
+  max_steps: 1000             # per epoch, fewer with early stopping (released: 5000)
   alpha_kl: 1e-3              # weight of KL(q(z|c,k) || p(z|k))
   beta_kl: 1e-3               # weight of KL(q(y|c) || uniform)
   validation_fraction: 0.2    # episodes held out for early stopping
-  patience: 500               # steps without a better validation loss
+  patience: 300               # steps without a better validation loss
 sac:
   hidden: [300, 300, 300]
   lr: 3.0e-4
@@ -63,7 +71,7 @@ train:
   seed: 0
   threads: 2                  # SAC and ELBO updates: 1 or 2 threads, the same result
   buffer_capacity: 1000000
-  collect_episodes: 20        # per epoch, each on a random training task
+  collect_episodes: 10        # per epoch, each on a random training task (released: 20)
   sac_steps: 2000             # per epoch
   sac_batch_size: 256
   checkpoint_every: 1         # epochs

@@ -1,5 +1,6 @@
 # hopper-stationary-vel: goal velocity U[0.5, 3] m/s, fixed for the episode.
-#   reward = -|v_x - v_goal| + 1 - 1e-3 sum a^2, episode ends (done) when unhealthy (cemrl.md section 6).
+#   reward = -|v_x - v_goal| + alive_bonus - 1e-3 sum a^2, episode ends (done) when unhealthy
+#   (cemrl.md section 6 writes the bonus as +1; see alive_bonus below).
 # One format for both front ends: the launch files load this file as the node's private
 # parameters, the ROS-free tools read it with yaml-cpp. Units: SI.
 env:
@@ -8,7 +9,12 @@ env:
   frame_skip: 4               # physics steps (0.002 s) per env step
   ctrl_cost_weight: 1.0e-3    # reward -= weight * sum(a^2)
   direction_reward_weight: 1.0 # direction tasks: reward += weight * dir * v_x
-  alive_bonus: 1.0            # reward += bonus every step
+  # reward += bonus every healthy step. 3 = tasks.high, as the released code's hopper
+  # (alive bonus = task_max_velocity): standing still then never pays less than 0 per
+  # step, so falling early never pays more than moving. With 1 our hopper and walker
+  # learned to fall within a few dozen steps (46k and 2.8k steps); with 3 they hop and
+  # walk (docs/runs/*_alive3_*: 185k / 165k steps, about 270 of 800 steps per episode).
+  alive_bonus: 3.0
   contact_cost_weight: 0.0    # reward -= weight * sum(clip(cfrc_ext, -1, 1)^2)
   healthy_z_range: [0.7, .inf] # m, torso height; healthy also needs |torso angle| < 0.2 rad, |s[2:]| < 100
   terminate_when_unhealthy: true # false: unhealthy steps go on without the alive bonus (released default)

@@ -58,7 +58,8 @@ TEST(HopperEnv, ShippedConfigsSayTheRobotsSettings) {
     EXPECT_EQ(c.robot, "hopper");
     EXPECT_EQ(c.frame_skip, 4);
     EXPECT_DOUBLE_EQ(c.ctrl_cost_weight, 1e-3);
-    EXPECT_DOUBLE_EQ(c.alive_bonus, 1.0);
+    // The released hopper's alive bonus is task_max_velocity: standing never pays < 0.
+    EXPECT_DOUBLE_EQ(c.alive_bonus, c.tasks.high);
     EXPECT_DOUBLE_EQ(c.contact_cost_weight, 0.0);
     ASSERT_EQ(c.healthy_z_range.size(), 2u);
     EXPECT_DOUBLE_EQ(c.healthy_z_range[0], 0.7);
@@ -128,7 +129,9 @@ TEST(HopperEnv, StepIsFourRawRk4StepsAndRewardMatchesHandComputation) {
     for (int i = 0; i < m->nq; ++i) ASSERT_NEAR(d->qpos[i], raw->qpos[i], 1e-12) << "qpos " << i;
     const double v = (raw->qpos[0] - x_before) / kDt;
     EXPECT_NEAR(t.forward_velocity, v, 1e-9);
-    EXPECT_NEAR(t.reward, -std::abs(v - 0.8) + 1.0 - 1e-3 * a.squaredNorm(), 1e-9) << "step " << k;
+    EXPECT_NEAR(t.reward, -std::abs(v - 0.8) + env.config().alive_bonus - 1e-3 * a.squaredNorm(),
+                1e-9)
+        << "step " << k;
     EXPECT_EQ(t.done, !handHealthy(m, raw)) << "step " << k;
   }
   EXPECT_GT(steps, 5);
@@ -192,7 +195,7 @@ TEST(HopperEnv, WithoutTerminationAFallenHopperGoesOnWithoutTheAliveBonus) {
     const Transition& t = env.step(zero);
     const bool healthy = handHealthy(env.sim().model(), env.sim().data());
     EXPECT_FALSE(t.done) << "step " << t.step;
-    EXPECT_NEAR(t.reward, -std::abs(t.forward_velocity - 0.8) + (healthy ? 1.0 : 0.0), 1e-9)
+    EXPECT_NEAR(t.reward, -std::abs(t.forward_velocity - 0.8) + (healthy ? c.alive_bonus : 0.0), 1e-9)
         << "step " << t.step;
     EXPECT_EQ(t.truncated, t.step == 400);
     (healthy ? healthy_steps : unhealthy_steps)++;

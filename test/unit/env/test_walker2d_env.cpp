@@ -46,7 +46,8 @@ TEST(Walker2dEnv, ShippedConfigsSayTheRobotsSettings) {
     EXPECT_EQ(c.robot, "walker2d");
     EXPECT_EQ(c.frame_skip, 4);
     EXPECT_DOUBLE_EQ(c.ctrl_cost_weight, 1e-3);
-    EXPECT_DOUBLE_EQ(c.alive_bonus, 1.0);
+    // The released hopper's alive bonus is task_max_velocity: standing never pays < 0.
+    EXPECT_DOUBLE_EQ(c.alive_bonus, c.tasks.high);
     EXPECT_DOUBLE_EQ(c.contact_cost_weight, 0.0);
     ASSERT_EQ(c.healthy_z_range.size(), 2u);
     EXPECT_DOUBLE_EQ(c.healthy_z_range[0], 0.8);
@@ -123,7 +124,9 @@ TEST(Walker2dEnv, StepIsFourRawRk4StepsAndRewardMatchesHandComputation) {
     for (int i = 0; i < m->nq; ++i) ASSERT_NEAR(d->qpos[i], raw->qpos[i], 1e-12) << "qpos " << i;
     const double v = (raw->qpos[0] - x_before) / kDt;
     EXPECT_NEAR(t.forward_velocity, v, 1e-9);
-    EXPECT_NEAR(t.reward, -std::abs(v - 1.5) + 1.0 - 1e-3 * a.squaredNorm(), 1e-9) << "step " << k;
+    EXPECT_NEAR(t.reward, -std::abs(v - 1.5) + env.config().alive_bonus - 1e-3 * a.squaredNorm(),
+                1e-9)
+        << "step " << k;
     const double z = raw->qpos[1], angle = raw->qpos[2];
     const bool healthy = z > 0.8 && z < 2.0 && angle > -1.0 && angle < 1.0;
     EXPECT_EQ(t.done, !healthy) << "step " << k;
@@ -150,7 +153,8 @@ TEST(Walker2dEnv, UnhealthyStateEndsTheEpisodeAsATerminal) {
     EXPECT_FALSE(t.diverged);
     EXPECT_EQ(t.step, 2);
     EXPECT_TRUE(env.episodeOver());
-    EXPECT_NEAR(t.reward, -std::abs(t.forward_velocity - t.task.params[0]) + 1.0, 1e-12)
+    EXPECT_NEAR(t.reward,
+                -std::abs(t.forward_velocity - t.task.params[0]) + env.config().alive_bonus, 1e-12)
         << "the terminal step still earns the alive bonus";
     EXPECT_THROW(env.step(Eigen::VectorXd::Zero(kAct)), std::logic_error);
   }
