@@ -52,9 +52,10 @@ reconstruction:
   validation_fraction: 0.2    # episodes held out for early stopping
   patience: 300               # steps without a better validation loss
   # true: the class head learns each transition's base task from its label (known in
-  # simulation) instead of from the ELBO alone, which codes rollover and stand-up in one
-  # class (README, class supervision). Inference never sees labels.
-  class_supervision: false
+  # simulation; the released code's component_constraint_learning). false: from the ELBO
+  # alone, which here codes rollover and stand-up in one class (docs/results.md, 124k
+  # steps and the random-data studies). Inference never sees labels either way.
+  class_supervision: true
   class_loss_weight: 1.0      # of the cross-entropy -log q(base task | context)
 sac:
   hidden: [300, 300, 300]

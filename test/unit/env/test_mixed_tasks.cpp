@@ -303,6 +303,7 @@ TEST(MixedTasks, ConfigErrors) {
 TEST(MixedTasks, ShippedConfig) {
   const CemrlConfig c = CemrlConfig::fromFile(packageDir() + "/config/cheetah_mixed_tasks.yaml");
   EXPECT_EQ(c.encoder.num_classes, 3);
+  EXPECT_TRUE(c.reconstruction.class_supervision) << "one class per base task, from labels";
   EXPECT_EQ(c.env.tasks.baseTasks(), kMixed);
   EXPECT_EQ(c.env.robot, "half_cheetah");
   Environment env(c.env);
