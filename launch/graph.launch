@@ -9,7 +9,7 @@
   <arg name="config" default="$(find cemrl_ros)/config/cheetah_non_stationary_vel.yaml"
        doc="YAML config file of the sim (its env section: tasks, trigger, episode length)"/>
   <arg name="mode" default="realtime" doc="realtime (fixed rate, latest action) or lockstep (wait for the answer to each transition)"/>
-  <arg name="rate" default="20.0" doc="control rate in Hz for realtime mode"/>
+  <arg name="rate" default="" doc="control rate in Hz for realtime mode (empty: real time, 1 / the config's control step)"/>
   <arg name="action_timeout" default="0.5" doc="lockstep: seconds the sim waits for an action before applying zeros"/>
   <arg name="checkpoint" default="" doc="checkpoint file (model.ckpt) for both nodes; empty: they wait for the checkpoint topic or their load_checkpoint service"/>
   <arg name="deterministic" default="true" doc="true: the policy's mean action (deployment); false: sampled actions (data collection)"/>

@@ -5,13 +5,13 @@
   <arg name="config" default="$(find cemrl_ros)/config/cheetah_non_stationary_vel.yaml"
        doc="YAML config file (its env section sets robot, tasks, trigger, episode length)"/>
   <arg name="mode" default="realtime" doc="realtime (fixed rate, latest action) or lockstep (wait for the answer to each transition)"/>
-  <arg name="rate" default="20.0" doc="control rate in Hz for realtime mode (20 Hz = simulated time runs at wall-clock speed)"/>
+  <arg name="rate" default="" doc="control rate in Hz for realtime mode (empty: real time, 1 / the config's control step: 20 Hz for the cheetah and ant, 125 Hz for walker2d and hopper)"/>
   <arg name="action_timeout" default="0.5" doc="lockstep: seconds to wait for an action before applying zeros"/>
   <arg name="use_sim_time" default="false" doc="publish /clock and stamp with simulated time"/>
   <arg name="seed" default="0" doc="seed of episode k is seed + k (reset noise, triggers, task draws)"/>
   <arg name="task_split" default="test" doc="draw tasks from the train or test task set"/>
   <arg name="trigger" default="" doc="override the config's trigger mode: none, time, location, command (empty: keep)"/>
-  <arg name="episode_length" default="" doc="override the config's episode length in steps of 0.05 s (empty: keep)"/>
+  <arg name="episode_length" default="" doc="override the config's episode length in control steps (empty: keep)"/>
   <arg name="state_decimation" default="1" doc="publish joint_states and tf every N-th step (1: every step; lockstep training at thousands of steps/s rarely needs them all)"/>
   <arg name="status_period" default="1.0" doc="seconds between status lines in the log (0: none)"/>
   <arg name="manager" default="" doc="nodelet manager to load the sim into (cemrl_ros/SimNodelet); empty: its own process, sim_node"/>
@@ -27,7 +27,7 @@
       <param if="$(eval trigger != '')" name="env/trigger/mode" value="$(arg trigger)"/>
       <param if="$(eval episode_length != '')" name="env/episode_length" type="int" value="$(arg episode_length)"/>
       <param name="mode" value="$(arg mode)"/>
-      <param name="rate" value="$(arg rate)"/>
+      <param if="$(eval rate != '')" name="rate" value="$(arg rate)"/>
       <param name="action_timeout" value="$(arg action_timeout)"/>
       <param name="seed" value="$(arg seed)"/>
       <param name="task_split" value="$(arg task_split)"/>
