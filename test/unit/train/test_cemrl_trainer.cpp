@@ -7,21 +7,10 @@
 
 #include "cemrl/io/checkpoint.h"
 #include "cemrl/train/cemrl_trainer.h"
+#include "tiny_config.h"
 
 namespace cemrl {
 namespace {
-
-const char* kTinyConfig = R"(
-env:
-  episode_length: 40
-  trigger: {mode: time, min_interval_steps: 10, max_interval_steps: 20}
-encoder: {hidden: [16], context_length: 4}
-decoder: {hidden: [16]}
-reconstruction: {batch_size: 32, max_steps: 30, eval_interval: 10, patience: 20}
-sac: {hidden: [16, 16]}
-train: {epochs: 2, seed: 5, buffer_capacity: 1000, collect_episodes: 2, sac_steps: 20, sac_batch_size: 32}
-eval: {episodes: 1, episode_length: 30}
-)";
 
 std::string freshDir(const std::string& name) {
   const std::string dir = testing::TempDir() + "cemrl_trainer_" + name;
@@ -300,9 +289,13 @@ eval: {episodes: 1, episode_length: 30}
     // The stored task parameter tells the base task apart: stand-up 0, rollover +-1,
     // goal velocities in [0.5, 3] other than 1.
     const float p = buffer.taskParam(buffer.slot(i));
-    if (p == 0.0f) EXPECT_EQ(base, 2) << "slot " << i;
-    if (p == -1.0f) EXPECT_EQ(base, 1) << "slot " << i;
-    if (p != 0.0f && p != 1.0f && p != -1.0f) EXPECT_EQ(base, 0) << "slot " << i;
+    if (p == 0.0f) {
+      EXPECT_EQ(base, 2) << "slot " << i;
+    } else if (p == -1.0f) {
+      EXPECT_EQ(base, 1) << "slot " << i;
+    } else if (p != 1.0f) {
+      EXPECT_EQ(base, 0) << "slot " << i;
+    }
   }
   EXPECT_GE(seen.size(), 2u);
   EXPECT_EQ(seen.count(-1), 0u) << "collected transitions are all labelled";

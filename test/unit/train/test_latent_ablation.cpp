@@ -8,21 +8,10 @@
 #include "cemrl/train/cemrl_trainer.h"
 #include "cemrl/train/evaluator.h"
 #include "cemrl/train/latent_ablation.h"
+#include "tiny_config.h"
 
 namespace cemrl {
 namespace {
-
-const char* kTinyConfig = R"(
-env:
-  episode_length: 40
-  trigger: {mode: time, min_interval_steps: 10, max_interval_steps: 20}
-encoder: {hidden: [16], context_length: 4}
-decoder: {hidden: [16]}
-reconstruction: {batch_size: 32, max_steps: 30, eval_interval: 10, patience: 20}
-sac: {hidden: [16, 16]}
-train: {epochs: 2, seed: 5, buffer_capacity: 1000, collect_episodes: 2, sac_steps: 20, sac_batch_size: 32}
-eval: {episodes: 1, episode_length: 30}
-)";
 
 CemrlConfig tinyWith(const std::string& ablation) {
   return CemrlConfig::fromText(std::string(kTinyConfig) + ablation);
