@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -38,40 +40,61 @@ TEST(ShippedWeights, EveryModelLoadsWithTheConfigBesideIt) {
   EXPECT_GE(models, 4);
 }
 
-// Two test episodes of the deterministic policy: the walker must stay up for most of the
-// 800 steps and walk forward once it had time to settle (at 392k training steps it lived
-// 625 steps on average; it tracks its goal only loosely, 0.66 m/s off after settling, so
-// the check is on walking, and the tracking error is printed).
-TEST(ShippedWeights, WalkerWalks) {
-  auto model = CemrlModel::load(packageDir() + "/weights/walker2d_non_stationary_vel/model.ckpt");
-  ASSERT_EQ(model->config().env.robot, "walker2d");
+struct EpisodeStats {
+  int steps = 0;           // before it fell, or the episode's length
+  int settled = 0;         // ticks more than kSettle after an episode start or a goal change
+  double velocity = 0.0;   // m/s, mean over the settled ticks
+  double error = 0.0;      // m/s, mean |v - goal| over the settled ticks
+};
+
+constexpr int kSettle = 150;
+
+// Test episodes of a shipped velocity model's deterministic policy with its online belief.
+std::vector<EpisodeStats> runEpisodes(const std::string& name, int episodes) {
+  auto model = CemrlModel::load(packageDir() + "/weights/" + name + "/model.ckpt");
   Evaluator evaluator(model->config(), *model);
-  constexpr int kSettle = 150;  // ticks after an episode start or a goal change
-  std::map<int, int> steps, since_change, settled;
-  std::map<int, double> error, velocity, last_goal;
-  evaluator.run(2, false, 1000000, [&](const EvalTick& tick) {
+  std::map<int, EpisodeStats> stats;
+  std::map<int, int> since_change;
+  std::map<int, double> last_goal;
+  evaluator.run(episodes, false, 1000000, [&](const EvalTick& tick) {
     const Transition& t = *tick.transition;
     if (t.reset) return;
     const int e = tick.episode;
-    steps[e] = t.step;
+    EpisodeStats& s = stats[e];
+    s.steps = t.step;
     if (!last_goal.count(e) || last_goal[e] != t.task.params[0]) since_change[e] = 0;
     last_goal[e] = t.task.params[0];
     if (++since_change[e] > kSettle) {
-      error[e] += std::abs(t.forward_velocity - t.task.params[0]);
-      velocity[e] += t.forward_velocity;
-      ++settled[e];
+      s.error += std::abs(t.forward_velocity - t.task.params[0]);
+      s.velocity += t.forward_velocity;
+      ++s.settled;
     }
   });
-  ASSERT_EQ(steps.size(), 2u);
-  for (const auto& [episode, n] : steps) {
-    SCOPED_TRACE("episode " + std::to_string(episode));
-    EXPECT_GE(n, 300) << "steps before it fell";
-    ASSERT_GT(settled[episode], 100);
-    const double mean_velocity = velocity[episode] / settled[episode];
-    std::printf("episode %d: %d steps; over %d settled ticks mean velocity %.2f m/s, "
+  std::vector<EpisodeStats> out;
+  for (auto& [episode, s] : stats) {
+    if (s.settled > 0) {
+      s.velocity /= s.settled;
+      s.error /= s.settled;
+    }
+    std::printf("%s episode %d: %d steps; over %d settled ticks mean velocity %.2f m/s, "
                 "|v - goal| %.2f m/s\n",
-                episode, n, settled[episode], mean_velocity, error[episode] / settled[episode]);
-    EXPECT_GT(mean_velocity, 0.5) << "walks forward";
+                name.c_str(), episode, s.steps, s.settled, s.velocity, s.error);
+    out.push_back(s);
+  }
+  return out;
+}
+
+// The walker must stay up for most of the 800 steps and walk forward once it had time to
+// settle (at 392k training steps it lived 625 steps on average; it tracks its goal only
+// loosely, 0.66 m/s off after settling, so the check is on walking, and the tracking
+// error is printed).
+TEST(ShippedWeights, WalkerWalks) {
+  const auto episodes = runEpisodes("walker2d_non_stationary_vel", 2);
+  ASSERT_EQ(episodes.size(), 2u);
+  for (const EpisodeStats& s : episodes) {
+    EXPECT_GE(s.steps, 300) << "steps before it fell";
+    ASSERT_GT(s.settled, 100);
+    EXPECT_GT(s.velocity, 0.5) << "walks forward";
   }
 }
 
