@@ -1,5 +1,6 @@
 // What weights/ promises a user: every shipped model loads with the config next to it,
-// and the walker2d model walks (its robot falls within a few dozen steps without it).
+// the walker2d model walks and the hopper hops (both robots fall within a few dozen steps
+// without them).
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -37,7 +38,7 @@ TEST(ShippedWeights, EveryModelLoadsWithTheConfigBesideIt) {
     EXPECT_GT(model->env_steps, 100000u) << "a trained model, not a pipeline check";
     ++models;
   }
-  EXPECT_GE(models, 4);
+  EXPECT_GE(models, 5);
 }
 
 struct EpisodeStats {
@@ -95,6 +96,19 @@ TEST(ShippedWeights, WalkerWalks) {
     EXPECT_GE(s.steps, 300) << "steps before it fell";
     ASSERT_GT(s.settled, 100);
     EXPECT_GT(s.velocity, 0.5) << "walks forward";
+  }
+}
+
+// The hopper must stay up and hop forward. At 446k training steps it lived 655 of 800
+// steps on average but tracks its goal poorly (1.4 m/s off after settling, 0.4-1.5 m/s
+// whatever the goal), so the check is on hopping, not tracking.
+TEST(ShippedWeights, HopperHops) {
+  const auto episodes = runEpisodes("hopper_non_stationary_vel", 2);
+  ASSERT_EQ(episodes.size(), 2u);
+  for (const EpisodeStats& s : episodes) {
+    EXPECT_GE(s.steps, 300) << "steps before it fell";
+    ASSERT_GT(s.settled, 100);
+    EXPECT_GT(s.velocity, 0.2) << "hops forward";
   }
 }
 
