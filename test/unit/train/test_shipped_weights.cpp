@@ -85,31 +85,29 @@ std::vector<EpisodeStats> runEpisodes(const std::string& name, int episodes) {
   return out;
 }
 
-// The walker must stay up for most of the 800 steps and walk forward once it had time to
-// settle (at 392k training steps it lived 625 steps on average; it tracks its goal only
-// loosely, 0.66 m/s off after settling, so the check is on walking, and the tracking
-// error is printed).
-TEST(ShippedWeights, WalkerWalks) {
-  const auto episodes = runEpisodes("walker2d_non_stationary_vel", 2);
+// Two test episodes: the robot must stay up for min_steps and move forward faster than
+// min_velocity once it had time to settle.
+void expectStaysUpAndMovesForward(const std::string& name, int min_steps, double min_velocity) {
+  const auto episodes = runEpisodes(name, 2);
   ASSERT_EQ(episodes.size(), 2u);
   for (const EpisodeStats& s : episodes) {
-    EXPECT_GE(s.steps, 300) << "steps before it fell";
+    EXPECT_GE(s.steps, min_steps) << "steps before it fell";
     ASSERT_GT(s.settled, 100);
-    EXPECT_GT(s.velocity, 0.5) << "walks forward";
+    EXPECT_GT(s.velocity, min_velocity) << "mean forward velocity after settling";
   }
 }
 
-// The hopper must stay up and hop forward. At 446k training steps it lived 655 of 800
-// steps on average but tracks its goal poorly (1.4 m/s off after settling, 0.4-1.5 m/s
-// whatever the goal), so the check is on hopping, not tracking.
+// At 392k training steps the walker lived 625 of 800 steps on average; it tracks its goal
+// only loosely (0.66 m/s off after settling), so the check is on walking, and the tracking
+// error is printed.
+TEST(ShippedWeights, WalkerWalks) {
+  expectStaysUpAndMovesForward("walker2d_non_stationary_vel", 300, 0.5);
+}
+
+// At 446k training steps the hopper lived 655 of 800 steps on average but hops slowly,
+// 0.4-1.5 m/s whatever the goal (1.4 m/s off after settling): the check is on hopping.
 TEST(ShippedWeights, HopperHops) {
-  const auto episodes = runEpisodes("hopper_non_stationary_vel", 2);
-  ASSERT_EQ(episodes.size(), 2u);
-  for (const EpisodeStats& s : episodes) {
-    EXPECT_GE(s.steps, 300) << "steps before it fell";
-    ASSERT_GT(s.settled, 100);
-    EXPECT_GT(s.velocity, 0.2) << "hops forward";
-  }
+  expectStaysUpAndMovesForward("hopper_non_stationary_vel", 300, 0.2);
 }
 
 }  // namespace
