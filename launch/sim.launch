@@ -1,9 +1,13 @@
 <launch>
   <!-- One simulated robot: sim_node + robot_state_publisher. Names are relative:
        include it with ns="robot_1" to run several robots side by side. -->
-  <arg name="robot" default="half_cheetah" doc="robot model: models/ROBOT.xml and models/ROBOT.urdf"/>
   <arg name="config" default="$(find cemrl_ros)/config/cheetah_non_stationary_vel.yaml"
        doc="YAML config file (its env section sets robot, tasks, trigger, episode length)"/>
+  <arg name="robot" default=""
+       doc="robot whose models/ROBOT.urdf is robot_description; it must be the config's env.robot, or the sim stops with an error saying so. Empty: from the config file's name (ant_*, walker2d_*, hopper_*: those robots; any other: half_cheetah)"/>
+  <!-- The config's robot cannot be read from the YAML here, so its file name stands in;
+       the sim checks the pick against env.robot. -->
+  <arg name="urdf_robot" value="$(eval robot if robot else {'ant': 'ant', 'walker2d': 'walker2d', 'hopper': 'hopper'}.get(config.split('/')[-1].split('_')[0], 'half_cheetah'))"/>
   <arg name="mode" default="realtime" doc="realtime (fixed rate, latest action) or lockstep (wait for the answer to each transition)"/>
   <arg name="rate" default="" doc="control rate in Hz for realtime mode (empty: real time, 1 / the config's control step: 20 Hz for the cheetah and ant, 125 Hz for walker2d and hopper)"/>
   <arg name="action_timeout" default="0.5" doc="lockstep: seconds to wait for an action before applying zeros"/>
@@ -19,11 +23,10 @@
 
   <param name="/use_sim_time" value="$(arg use_sim_time)"/>
   <group>
-    <param name="robot_description" textfile="$(find cemrl_ros)/models/$(arg robot).urdf"/>
+    <param name="robot_description" textfile="$(find cemrl_ros)/models/$(arg urdf_robot).urdf"/>
     <!-- The sim's private parameters, set here once for either way of running it. -->
     <group ns="sim">
       <rosparam command="load" file="$(arg config)"/>
-      <param name="env/robot" value="$(arg robot)"/>
       <param if="$(eval trigger != '')" name="env/trigger/mode" value="$(arg trigger)"/>
       <param if="$(eval episode_length != '')" name="env/episode_length" type="int" value="$(arg episode_length)"/>
       <param name="mode" value="$(arg mode)"/>

@@ -8,6 +8,7 @@
        (test/ros/trainer_live.test does that). -->
   <arg name="config" default="$(find cemrl_ros)/config/cheetah_non_stationary_vel.yaml"
        doc="YAML config for the sim (env section) and the trainer (all sections)"/>
+  <arg name="robot" default="" doc="robot of robot_description (models/ROBOT.urdf), which must be the config's env.robot; empty: from the config file's name, see sim.launch"/>
   <arg name="out_dir" default=""
        doc="trainer output directory (model.ckpt, checkpoint.ckpt, progress.csv); empty: the node's default ~/.ros/cemrl_trainer"/>
   <arg name="ns" default="/" doc="namespace of the robot and its trainer, e.g. robot_1 (/: none)"/>
@@ -31,6 +32,7 @@
          value="$(find controller_must_be_gait_or_policy)"/>
 
   <include file="$(find cemrl_ros)/launch/sim.launch" ns="$(arg ns)">
+    <arg name="robot" value="$(arg robot)"/>
     <arg name="config" value="$(arg config)"/>
     <arg name="mode" value="lockstep"/>
     <arg name="action_timeout" value="$(arg action_timeout)"/>

@@ -8,6 +8,7 @@
 #include <sensor_msgs/JointState.h>
 
 #include "cemrl_ros/msg_conversions.h"
+#include "cemrl_ros/robot_description_check.h"
 #include "cemrl_ros/yaml_params.h"
 
 namespace cemrl_ros {
@@ -18,6 +19,16 @@ SimNode::SimNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh)
     : nh_(nh), pnh_(pnh), diagnostics_(nh_, pnh_, pnh_.getNamespace()) {
   env_ = std::make_unique<cemrl::Environment>(
       cemrl::EnvConfig::fromYaml(configSection(pnh_, "env")));
+  // Without a robot_description (the sim alone, no robot_state_publisher) nothing can
+  // disagree with the config.
+  std::string description_key;
+  if (nh_.searchParam("robot_description", description_key)) {
+    std::string urdf_xml;
+    if (!nh_.getParam(description_key, urdf_xml)) {
+      throw std::invalid_argument(description_key + " is set but is not a string (a URDF)");
+    }
+    checkRobotDescription(urdf_xml, env_->config().robot);
+  }
 
   const std::string mode = pnh_.param<std::string>("mode", "realtime");
   if (mode == "lockstep") {
