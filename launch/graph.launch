@@ -5,7 +5,9 @@
        under a namespace, several side by side. Both nodes hot-reload the checkpoints a
        trainer announces on the latched `checkpoint` topic of that namespace. -->
   <arg name="ns" default="/" doc="namespace of this robot, e.g. cheetah_1 (/: none)"/>
-  <arg name="config" default="$(find cemrl_ros)/config/cheetah_non_stationary_vel.yaml"
+  <arg name="env" default="cheetah_non_stationary_vel"
+       doc="a shipped environment by name: config/ENV.yaml (README's Environments table); config:= overrides it"/>
+  <arg name="config" default="$(find cemrl_ros)/config/$(arg env).yaml"
        doc="YAML config file of the sim (its env section: robot, tasks, trigger, episode length)"/>
   <arg name="robot" default="" doc="robot of robot_description (models/ROBOT.urdf), which must be the config's env.robot; empty: from the config file's name, see sim.launch"/>
   <arg name="mode" default="realtime" doc="realtime (fixed rate, latest action) or lockstep (wait for the answer to each transition)"/>

@@ -1,7 +1,9 @@
 <launch>
   <!-- One simulated robot: sim_node + robot_state_publisher. Names are relative:
        include it with ns="robot_1" to run several robots side by side. -->
-  <arg name="config" default="$(find cemrl_ros)/config/cheetah_non_stationary_vel.yaml"
+  <arg name="env" default="cheetah_non_stationary_vel"
+       doc="a shipped environment by name: config/ENV.yaml (README's Environments table); config:= overrides it"/>
+  <arg name="config" default="$(find cemrl_ros)/config/$(arg env).yaml"
        doc="YAML config file (its env section sets robot, tasks, trigger, episode length)"/>
   <arg name="robot" default=""
        doc="robot whose models/ROBOT.urdf is robot_description; it must be the config's env.robot, or the sim stops with an error saying so. Empty: from the config file's name (ant_*, walker2d_*, hopper_*: those robots; any other: half_cheetah)"/>

@@ -6,7 +6,9 @@
        For several robots and one trainer, run the robots with sim.launch under their
        own namespaces and one trainer_node with ~transition_topics listing them all
        (test/ros/trainer_live.test does that). -->
-  <arg name="config" default="$(find cemrl_ros)/config/cheetah_non_stationary_vel.yaml"
+  <arg name="env" default="cheetah_non_stationary_vel"
+       doc="a shipped environment by name: config/ENV.yaml (README's Environments table); config:= overrides it"/>
+  <arg name="config" default="$(find cemrl_ros)/config/$(arg env).yaml"
        doc="YAML config for the sim (env section) and the trainer (all sections)"/>
   <arg name="robot" default="" doc="robot of robot_description (models/ROBOT.urdf), which must be the config's env.robot; empty: from the config file's name, see sim.launch"/>
   <arg name="out_dir" default=""

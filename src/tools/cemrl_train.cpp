@@ -1,4 +1,4 @@
-// cemrl_train --config <yaml> --out <dir> [--resume] [--epochs N] [--threads 1|2]
+// cemrl_train --config <yaml or shipped name> --out <dir> [--resume] [--epochs N] [--threads 1|2]
 // ROS-free CEMRL training, in-process at full speed, on the same core as the nodes.
 #include <cmath>
 #include <cstdio>
@@ -9,6 +9,7 @@
 #include "guarded_main.h"
 
 #include "cemrl/train/cemrl_trainer.h"
+#include "cemrl/train/config_lookup.h"
 
 namespace {
 
@@ -25,8 +26,9 @@ int run(int argc, char** argv) {
   bool resume = false;
   int epochs = -1;
   int threads = 0;
-  app.add_option("--config", config_path, "YAML config (env, encoder, decoder, "
-                 "reconstruction, sac, train, eval sections)")->required()->check(CLI::ExistingFile);
+  app.add_option("--config", config_path, "YAML config file (env, encoder, decoder, "
+                 "reconstruction, sac, train, eval sections), or a shipped config's name "
+                 "(hopper_stationary_vel: config/hopper_stationary_vel.yaml)")->required();
   app.add_option("--out", out_dir, "output directory: checkpoint.ckpt (with the "
                  "replay buffer), model.ckpt, progress.csv")->required();
   app.add_flag("--resume", resume, "continue from the checkpoint in --out");
@@ -37,7 +39,7 @@ int run(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   // Errors propagate to guardedMain, which prints them and exits with status 1.
-  cemrl::CemrlConfig config = cemrl::CemrlConfig::fromFile(config_path);
+  cemrl::CemrlConfig config = cemrl::CemrlConfig::fromFile(cemrl::configPath(config_path));
   if (epochs >= 0) config.train.epochs = epochs;
   if (threads > 0) config.setThreads(threads);  // not in config.yaml: resume still matches
   if (!resume && std::filesystem::exists(out_dir + "/checkpoint.ckpt")) {
