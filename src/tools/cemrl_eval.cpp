@@ -1,4 +1,4 @@
-// cemrl_eval --checkpoint <file> [--episodes N] [--no-switch] [--seed S] [--trace csv]
+// cemrl_eval --checkpoint <file> [--episodes N] [--no-switch | --env-trigger] [--seed S] [--trace csv]
 //            [--ablation config|none|noise|constant|all] [--z-noise-std 5]
 //            [--few-shot-episodes N]
 // Zero-shot evaluation of a trained agent on the test tasks of its config. --ablation
@@ -49,7 +49,12 @@ int run(int argc, char** argv) {
   int few_shot_episodes = 0;
   app.add_option("--checkpoint", checkpoint, "model.ckpt or checkpoint.ckpt")->required();
   app.add_option("--episodes", episodes, "episodes on test tasks")->check(CLI::PositiveNumber);
-  app.add_flag("--no-switch", no_switch, "keep the task fixed inside each episode");
+  bool env_trigger = false;
+  auto* fixed = app.add_flag("--no-switch", no_switch, "keep the task fixed inside each episode");
+  app.add_flag("--env-trigger", env_trigger,
+               "change the task by the config's env.trigger, as in training (the "
+               "continual-direction landmark), instead of eval.switching")
+      ->excludes(fixed);
   app.add_option("--seed", seed, "seed of the first episode (then +1 per episode)");
   app.add_option("--trace", trace_path, "write every tick (goal, velocity, reward, belief) to this CSV");
   app.add_option("--ablation", ablation,
@@ -98,7 +103,10 @@ int run(int argc, char** argv) {
   std::printf("%d episodes of %d steps, %s\n", episodes,
               config.eval.episode_length > 0 ? config.eval.episode_length
                                              : config.env.episode_length,
-              no_switch ? "task fixed per episode" : "task switches inside episodes");
+              no_switch     ? "task fixed per episode"
+              : env_trigger ? ("task changed by the env's trigger (" +
+                               cemrl::toString(config.env.trigger.mode) + ")").c_str()
+                            : "task switches inside episodes");
   const bool velocity = config.env.tasks.includes(cemrl::TaskFamily::GoalVelocity);
   double reference = std::nan("");
   for (const Variant& v : variants(ablation, config, noise_std)) {
@@ -106,7 +114,9 @@ int run(int argc, char** argv) {
     evaluator.setAblation(v.ablation);
     variant_label = v.ablation.describe();
     // The same seeds for every variant: the drop compares like with like.
-    const cemrl::EvalStats s = evaluator.run(episodes, !no_switch, seed, on_tick);
+    const cemrl::EvalStats s =
+        env_trigger ? evaluator.run(episodes, config.env.trigger, seed, on_tick)
+                    : evaluator.run(episodes, !no_switch, seed, on_tick);
     if (std::isnan(reference)) reference = s.mean_return;
     std::printf("%-28s mean return %9.1f", v.label.c_str(), s.mean_return);
     if (ablation == "all" && !v.ablation.active()) std::printf("  (reference)");

@@ -55,6 +55,10 @@ class Evaluator {
   // episode from its own seed and the episode's.
   EvalStats run(int episodes, bool switching, uint64_t seed,
                 const std::function<void(const EvalTick&)>& on_tick = nullptr);
+  // The same with the changes made by `trigger`: config.env.trigger evaluates as the
+  // robot is trained and deployed (the continual-direction task's landmark).
+  EvalStats run(int episodes, const TriggerConfig& trigger, uint64_t seed,
+                const std::function<void(const EvalTick&)>& on_tick = nullptr);
 
  private:
   CemrlConfig config_;

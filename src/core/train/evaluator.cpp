@@ -15,9 +15,15 @@ void Evaluator::setAblation(const LatentAblationConfig& ablation) {
 
 EvalStats Evaluator::run(int episodes, bool switching, uint64_t seed,
                          const std::function<void(const EvalTick&)>& on_tick) {
+  return run(episodes, switching ? config_.eval.switching : TriggerConfig{TriggerMode::None},
+             seed, on_tick);
+}
+
+EvalStats Evaluator::run(int episodes, const TriggerConfig& trigger, uint64_t seed,
+                         const std::function<void(const EvalTick&)>& on_tick) {
   EnvConfig ec = config_.env;
   if (config_.eval.episode_length > 0) ec.episode_length = config_.eval.episode_length;
-  ec.trigger = switching ? config_.eval.switching : TriggerConfig{TriggerMode::None};
+  ec.trigger = trigger;
   Environment env(ec);
   env.setTaskSplit(TaskSplit::Test);
   TaskInference inference(model_.encoder(), model_.normalizer(), env.observationDim(),
