@@ -6,10 +6,10 @@
   <arg name="config" default="$(find cemrl_ros)/config/$(arg env).yaml"
        doc="YAML config file (its env section sets robot, tasks, trigger, episode length)"/>
   <arg name="robot" default=""
-       doc="robot whose models/ROBOT.urdf is robot_description; it must be the config's env.robot, or the sim stops with an error saying so. Empty: from the config file's name (ant_*, walker2d_*, hopper_*: those robots; any other: half_cheetah)"/>
+       doc="robot whose models/ROBOT.urdf is robot_description; it must be the config's env.robot, or the sim stops with an error saying so. Empty: from the config file's name, or its directory's for a config.yaml (weights/NAME/, a run's output): ant*, walker2d*, hopper* name those robots, any other the half_cheetah"/>
   <!-- The config's robot cannot be read from the YAML here, so its file name stands in;
        the sim checks the pick against env.robot. -->
-  <arg name="urdf_robot" value="$(eval robot if robot else {'ant': 'ant', 'walker2d': 'walker2d', 'hopper': 'hopper'}.get(config.split('/')[-1].split('_')[0], 'half_cheetah'))"/>
+  <arg name="urdf_robot" value="$(eval robot if robot else (lambda n: ([r for r in ['ant', 'walker2d', 'hopper'] if n.startswith(r)] + ['half_cheetah'])[0])(config.split('/')[-2:][0] if config.split('/')[-1] == 'config.yaml' else config.split('/')[-1]))"/>
   <arg name="mode" default="realtime" doc="realtime (fixed rate, latest action) or lockstep (wait for the answer to each transition)"/>
   <arg name="rate" default="" doc="control rate in Hz for realtime mode (empty: real time, 1 / the config's control step: 20 Hz for the cheetah and ant, 125 Hz for walker2d and hopper)"/>
   <arg name="action_timeout" default="0.5" doc="lockstep: seconds to wait for an action before applying zeros"/>

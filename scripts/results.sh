@@ -5,10 +5,11 @@
 # RUN_DIR   a cemrl_train output or weights/<name>: model.ckpt, progress.csv
 # REFERENCE released-CEMRL curve for plot_training.py (e.g. cheetah-non-stationary-vel)
 # EPISODES  evaluation episodes on test tasks, with and without task switches (10)
-# Writes into OUT_DIR: eval_{switch,fixed}.txt/.csv (cemrl_eval), learning_curve.png,
-# {switch,fixed}_encoding.png + .txt (z against the true goal, Spearman rho), and, from
-# a bag recorded through the ROS graph in real time (45 s, task switches by time),
-# graph.bag, graph_velocity.png and graph_belief.png.
+# Writes into OUT_DIR: eval_{switch,fixed,env}.txt/.csv (cemrl_eval: eval.switching, no
+# change, the env's own trigger), learning_curve.png, {switch,fixed,env}_encoding.png +
+# .txt (z against the true goal, Spearman rho), and, from a bag recorded through the ROS
+# graph in real time (45 s, task switches by GRAPH_TRIGGER, default time), graph.bag,
+# graph_velocity.png and graph_belief.png.
 set -euo pipefail
 export PATH=/usr/bin:/bin:/usr/sbin:/sbin:${PATH}
 export ROS_HOSTNAME=${ROS_HOSTNAME:-localhost}
@@ -19,6 +20,9 @@ run=$(realpath "${1:?usage: results.sh RUN_DIR OUT_DIR [REFERENCE] [EPISODES]}")
 out=${2:?usage: results.sh RUN_DIR OUT_DIR [REFERENCE] [EPISODES]}
 reference=${3:-}
 episodes=${4:-10}
+# GRAPH_TRIGGER: the trigger of the ROS-graph run (time: changes every few seconds; empty:
+# the config's own, e.g. the landmarks of cheetah-continual-dir).
+graph_trigger=${GRAPH_TRIGGER-time}
 mkdir -p "$out"
 out=$(realpath "$out")
 bin=$ws/devel/lib/cemrl_ros
@@ -29,7 +33,11 @@ bin=$ws/devel/lib/cemrl_ros
   --trace "$out/eval_switch.csv" | tee "$out/eval_switch.txt"
 "$bin/cemrl_eval" --checkpoint "$run/model.ckpt" --episodes "$episodes" --no-switch \
   --trace "$out/eval_fixed.csv" | tee "$out/eval_fixed.txt"
-for kind in switch fixed; do
+# As trained: the env's own trigger (landmarks), which for cheetah-continual-dir is what
+# the run is about.
+"$bin/cemrl_eval" --checkpoint "$run/model.ckpt" --episodes "$episodes" --env-trigger \
+  --trace "$out/eval_env.csv" | tee "$out/eval_env.txt"
+for kind in switch fixed env; do
   python3 "$repo/scripts/plot_encoding.py" "$out/eval_$kind.csv" --out-prefix "$out/$kind" \
     --title "encodings, test tasks ($kind)" | tee "$out/${kind}_encoding.txt"
 done
@@ -50,7 +58,8 @@ rm -f "$out/graph.bag"
 run_config=
 [ -f "$run/config.yaml" ] && run_config=$run/config.yaml
 timeout -s INT 50 roslaunch cemrl_ros cheetah_nonstationary.launch \
-  checkpoint:="$run/model.ckpt" ${run_config:+config:="$run_config"} status_period:=5 >"$out/graph_launch.log" 2>&1 &
+  checkpoint:="$run/model.ckpt" ${run_config:+config:="$run_config"} status_period:=5 \
+  trigger:="$graph_trigger" >"$out/graph_launch.log" 2>&1 &
 launch=$!
 sleep 3
 timeout -s INT 45 rosbag record -O "$out/graph.bag" transition belief >/dev/null 2>&1 || true
