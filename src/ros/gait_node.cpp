@@ -4,14 +4,15 @@
 
 namespace cemrl_ros {
 
-GaitNode::GaitNode(ros::NodeHandle nh, const ros::NodeHandle& pnh) {
-  // Defaults from a grid search on the half-cheetah (frequency, amplitude, phases): a
-  // bound with the front leg a quarter cycle behind the back leg, about 1.6 m/s.
-  const double q = M_PI / 2;
-  const std::vector<double> default_phases = {0.0, 0.0, 0.0, q, q, q};
-  gait_ = std::make_unique<cemrl::SineGait>(pnh.param("frequency", 4.0),
-                                            pnh.param("amplitude", 0.6),
-                                            pnh.param("phases", default_phases));
+GaitNode::GaitNode(ros::NodeHandle nh, const ros::NodeHandle& pnh)
+    : frequency_(pnh.param("frequency", 4.0)),
+      amplitude_(pnh.param("amplitude", 0.6)),
+      phases_given_(pnh.hasParam("phases")) {
+  // Built now even without ~phases, so that bad settings fail at start.
+  gait_ = std::make_unique<cemrl::SineGait>(
+      frequency_, amplitude_,
+      phases_given_ ? pnh.param("phases", std::vector<double>{})
+                    : cemrl::SineGait::defaultPhases(6));
   action_ = Eigen::VectorXd::Zero(gait_->actionDim());
   action_pub_ = nh.advertise<Action>("action", 10);
   transition_sub_ = nh.subscribe("transition", 10, &GaitNode::onTransition, this,
@@ -20,6 +21,18 @@ GaitNode::GaitNode(ros::NodeHandle nh, const ros::NodeHandle& pnh) {
 
 void GaitNode::onTransition(const Transition::ConstPtr& msg) {
   if (msg->done || msg->truncated) return;  // nothing follows an episode's last step
+  const int joints = static_cast<int>(msg->action.size());
+  if (joints != gait_->actionDim()) {
+    if (phases_given_ || joints == 0) {
+      ROS_ERROR_THROTTLE(5.0, "gait: ~phases has %d entries but the robot's actions have %d; "
+                         "not answering", gait_->actionDim(), joints);
+      return;
+    }
+    gait_ = std::make_unique<cemrl::SineGait>(frequency_, amplitude_,
+                                              cemrl::SineGait::defaultPhases(joints));
+    action_ = Eigen::VectorXd::Zero(joints);
+    ROS_INFO("gait: %d joints, the default phases for them", joints);
+  }
   gait_->action(msg->header.stamp.toSec(), action_);
   Action out;
   out.header = msg->header;

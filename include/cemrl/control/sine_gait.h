@@ -15,6 +15,11 @@ class SineGait {
   // amplitude outside [0, 1].
   SineGait(double frequency_hz, double amplitude, std::vector<double> phases);
 
+  // The half-cheetah's bound (grid-searched: about 1.6 m/s) for any number of joints: the
+  // first half at phase 0, the second half a quarter cycle behind. 6 joints give
+  // {0, 0, 0, pi/2, pi/2, pi/2}.
+  static std::vector<double> defaultPhases(int joints);
+
   int actionDim() const { return static_cast<int>(phases_.size()); }
   void action(double time, Eigen::Ref<Eigen::VectorXd> out) const;
 

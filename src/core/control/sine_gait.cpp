@@ -14,6 +14,13 @@ SineGait::SineGait(double frequency_hz, double amplitude, std::vector<double> ph
   }
 }
 
+std::vector<double> SineGait::defaultPhases(int joints) {
+  if (joints < 1) throw std::invalid_argument("SineGait needs at least one joint");
+  std::vector<double> phases(joints, 0.0);
+  for (int i = joints / 2; i < joints; ++i) phases[i] = M_PI / 2;
+  return phases;
+}
+
 void SineGait::action(double time, Eigen::Ref<Eigen::VectorXd> out) const {
   if (out.size() != actionDim()) {
     throw std::invalid_argument("SineGait: output has " + std::to_string(out.size()) +

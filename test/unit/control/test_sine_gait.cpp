@@ -19,6 +19,17 @@ TEST(SineGait, FollowsItsFormulaWithinBounds) {
   }
 }
 
+// gait_node sizes itself to the robot it answers: the cheetah keeps its grid-searched
+// bound, the hopper (3 joints) and the ant (8) get the same pattern.
+TEST(SineGait, DefaultPhasesAreTheCheetahsBoundForAnyJointCount) {
+  const double q = M_PI / 2;
+  EXPECT_EQ(SineGait::defaultPhases(6), (std::vector<double>{0, 0, 0, q, q, q}));
+  EXPECT_EQ(SineGait::defaultPhases(3), (std::vector<double>{0, q, q}));
+  EXPECT_EQ(SineGait::defaultPhases(8), (std::vector<double>{0, 0, 0, 0, q, q, q, q}));
+  EXPECT_EQ(SineGait::defaultPhases(1), (std::vector<double>{q}));
+  EXPECT_THROW(SineGait::defaultPhases(0), std::invalid_argument);
+}
+
 TEST(SineGait, RejectsBadSettings) {
   EXPECT_THROW(SineGait(2.0, 0.8, {}), std::invalid_argument);
   EXPECT_THROW(SineGait(0.0, 0.8, {0.0}), std::invalid_argument);
