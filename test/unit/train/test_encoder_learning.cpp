@@ -1,6 +1,6 @@
 // A real learning signal in CI time: on cheetah data from a few goal velocities, the
-// encoder trained by the ELBO alone (no labels) must order the velocities by z. Also
-// studies of the mixture classes on direction and mixed-task data (disabled: they report,
+// encoder trained by the ELBO alone (no labels) must order the velocities by z, and on
+// data from both directions its z must tell them apart. Also studies of the mixture classes on direction and mixed-task data (disabled: they report,
 // they do not assert).
 #include <algorithm>
 #include <cstdio>
@@ -189,6 +189,29 @@ std::pair<double, double> classZeroShares(const ReplayBuffer& buffer, const Clas
   return {class0[0] / count[0], class0[1] / count[1]};
 }
 
+// How well the z the policy acts on (the most likely class's) tells the directions of
+// r's windows apart: the accuracy of the best threshold on z, 0.5 = not at all. Classes
+// that take one direction each put z near their prior means 0 and 1, so this also counts
+// them; a single class can still separate the directions by z alone.
+double zThresholdAccuracy(const ReplayBuffer& buffer, const ClassStudyResult& r) {
+  std::vector<std::pair<float, int>> z_dir;
+  double total_forward = 0;
+  for (size_t b = 0; b < r.slots.size(); ++b) {
+    const int forward = buffer.taskParam(r.slots[b]) > 0;
+    total_forward += forward;
+    z_dir.emplace_back(r.z[b], forward);
+  }
+  std::sort(z_dir.begin(), z_dir.end());
+  double forward_below = 0, best = 0.5;
+  const double n = static_cast<double>(z_dir.size());
+  for (size_t i = 0; i <= z_dir.size(); ++i) {
+    const double acc = (static_cast<double>(i) - forward_below + total_forward - forward_below) / n;
+    best = std::max({best, acc, 1.0 - acc});
+    if (i < z_dir.size()) forward_below += z_dir[i].second;
+  }
+  return best;
+}
+
 // Do the two classes (K = 2) take one direction each, on random-action data from both
 // directions? Data and initialisation seeds 1..8. Per seed: the share of each
 // direction's full windows whose most likely class is 0, and how well the belief's z
@@ -214,21 +237,7 @@ void directionClassStudy(int episodes_per_direction, int max_steps) {
                   episodes_per_direction, rng, buffer);
     const ClassStudyResult r = trainClassStudy(buffer, 2, max_steps, seed, rng);
     const auto [back0, fwd0] = classZeroShares(buffer, r);
-    std::vector<std::pair<float, int>> z_dir;
-    double total_forward = 0;
-    for (size_t b = 0; b < r.slots.size(); ++b) {
-      const int forward = buffer.taskParam(r.slots[b]) > 0;
-      total_forward += forward;
-      z_dir.emplace_back(r.z[b], forward);
-    }
-    std::sort(z_dir.begin(), z_dir.end());
-    double forward_below = 0, best = 0.5;
-    const double n = static_cast<double>(z_dir.size());
-    for (size_t i = 0; i <= z_dir.size(); ++i) {
-      const double acc = (static_cast<double>(i) - forward_below + total_forward - forward_below) / n;
-      best = std::max({best, acc, 1.0 - acc});
-      if (i < z_dir.size()) forward_below += z_dir[i].second;
-    }
+    const double best = zThresholdAccuracy(buffer, r);
     separated += std::abs(back0 - fwd0) >= 0.8;
     std::printf("seed %d: %d ELBO steps, reward loss %.3f; class 0 backward %.0f %%, forward "
                 "%.0f %%; z threshold accuracy %.2f\n",
@@ -236,6 +245,46 @@ void directionClassStudy(int episodes_per_direction, int max_steps) {
   }
   std::printf("classes take one direction each (>= 80 points apart) in %d of 8 seeds\n",
               separated);
+}
+
+// The direction family's learning check in CI time: from random-action episodes of both
+// directions and the ELBO alone (no labels), the z the policy acts on must tell the
+// directions of new episodes apart (best threshold accuracy >= 0.9). Which class takes
+// which direction, or whether both share one class, is left to the encoder: in the study
+// below the classes take one direction each in 6 of 8 seeds at this budget, while z
+// separates the directions with accuracy >= 0.9 in 7 of 8 (0.82 in the other). Seed 1,
+// the study's first.
+TEST(EncoderLearning, BeliefTellsDirectionsApart) {
+  EnvConfig ec;
+  ec.episode_length = 100;
+  ec.trigger.mode = TriggerMode::None;
+  ec.tasks.family = TaskFamily::GoalDirection;
+  Environment env(ec);
+  const std::vector<Task> tasks = {goalDirectionTask(-1.0), goalDirectionTask(1.0)};
+  std::mt19937_64 rng(1);
+  ReplayBuffer train(2 * 100 * 60, env.observationDim(), env.actionDim(), 1);
+  collectRandom(env, tasks, 60, rng, train);
+  ReplayBuffer test(2 * 100 * 10, env.observationDim(), env.actionDim(), 1);
+  collectRandom(env, tasks, 10, rng, test, 1001);
+
+  Normalizer normalizer(train.featureDim());
+  normalizer.fit(train);
+  std::mt19937_64 init(2);
+  GmmEncoder<float> encoder(smallEncoder(train.featureDim(), 2), init);
+  Decoder<float> decoder(smallDecoder(train), init);
+  ReconstructionConfig rc = fastReconstruction(6000);
+  rc.alpha_kl = rc.beta_kl = 1e-2;  // the shipped direction config's
+  ReconstructionTrainer trainer(rc, encoder, decoder);
+  const ReconstructionStats stats = trainer.train(train, normalizer, rng);
+
+  ClassStudyResult r;
+  classifyWindows(encoder, normalizer, test, r);
+  const auto [back0, fwd0] = classZeroShares(test, r);
+  const double accuracy = zThresholdAccuracy(test, r);
+  std::printf("%d ELBO steps; new episodes: class 0 backward %.0f %%, forward %.0f %%; z "
+              "threshold accuracy %.2f\n",
+              stats.steps, 100 * back0, 100 * fwd0, accuracy);
+  EXPECT_GE(accuracy, 0.9);
 }
 
 TEST(EncoderLearning, DISABLED_DirectionClassesManySeeds) {
