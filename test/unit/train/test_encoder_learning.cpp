@@ -159,8 +159,10 @@ struct KlWeights {
   double class_loss_weight = 1.0;
 };
 
+// The windows classified are `buffer`'s own, or those of `held_out` (new episodes).
 ClassStudyResult trainClassStudy(const ReplayBuffer& buffer, int num_classes, int max_steps,
-                                 int seed, std::mt19937_64& rng, KlWeights kl = {}) {
+                                 int seed, std::mt19937_64& rng, KlWeights kl = {},
+                                 const ReplayBuffer* held_out = nullptr) {
   Normalizer normalizer(buffer.featureDim());
   normalizer.fit(buffer);
   std::mt19937_64 init(seed + 1);
@@ -174,7 +176,7 @@ ClassStudyResult trainClassStudy(const ReplayBuffer& buffer, int num_classes, in
   ReconstructionTrainer trainer(rc, encoder, decoder);
   ClassStudyResult result;
   result.stats = trainer.train(buffer, normalizer, rng);
-  classifyWindows(encoder, normalizer, buffer, result);
+  classifyWindows(encoder, normalizer, held_out ? *held_out : buffer, result);
   return result;
 }
 
@@ -267,23 +269,13 @@ TEST(EncoderLearning, BeliefTellsDirectionsApart) {
   ReplayBuffer test(2 * 100 * 10, env.observationDim(), env.actionDim(), 1);
   collectRandom(env, tasks, 10, rng, test, 1001);
 
-  Normalizer normalizer(train.featureDim());
-  normalizer.fit(train);
-  std::mt19937_64 init(2);
-  GmmEncoder<float> encoder(smallEncoder(train.featureDim(), 2), init);
-  Decoder<float> decoder(smallDecoder(train), init);
-  ReconstructionConfig rc = fastReconstruction(6000);
-  rc.alpha_kl = rc.beta_kl = 1e-2;  // the shipped direction config's
-  ReconstructionTrainer trainer(rc, encoder, decoder);
-  const ReconstructionStats stats = trainer.train(train, normalizer, rng);
-
-  ClassStudyResult r;
-  classifyWindows(encoder, normalizer, test, r);
+  // KL weights of the shipped direction config.
+  const ClassStudyResult r = trainClassStudy(train, 2, 6000, 1, rng, KlWeights{}, &test);
   const auto [back0, fwd0] = classZeroShares(test, r);
   const double accuracy = zThresholdAccuracy(test, r);
   std::printf("%d ELBO steps; new episodes: class 0 backward %.0f %%, forward %.0f %%; z "
               "threshold accuracy %.2f\n",
-              stats.steps, 100 * back0, 100 * fwd0, accuracy);
+              r.stats.steps, 100 * back0, 100 * fwd0, accuracy);
   EXPECT_GE(accuracy, 0.9);
 }
 
@@ -420,20 +412,9 @@ TEST(EncoderLearning, ClassSupervisionSeparatesMixedBaseTasks) {
                     env.actionDim(), 1);
   collectRandom(env, tasks, 3, rng, test, 1001);
 
-  Normalizer normalizer(train.featureDim());
-  normalizer.fit(train);
-  std::mt19937_64 init(5);
-  GmmEncoder<float> encoder(smallEncoder(train.featureDim(), 3), init);
-  Decoder<float> decoder(smallDecoder(train), init);
-  ReconstructionConfig rc = fastReconstruction(1500);
-  rc.alpha_kl = rc.beta_kl = 1e-2;
-  rc.class_supervision = true;
-  ReconstructionTrainer trainer(rc, encoder, decoder);
-  const ReconstructionStats stats = trainer.train(train, normalizer, rng);
-  std::printf("%d ELBO steps, class cross-entropy %.3f\n", stats.steps, stats.kl_y);
-
-  ClassStudyResult r;
-  classifyWindows(encoder, normalizer, test, r);
+  const ClassStudyResult r =
+      trainClassStudy(train, 3, 1500, 4, rng, KlWeights{1e-2, 1e-2, true}, &test);
+  std::printf("%d ELBO steps, class cross-entropy %.3f\n", r.stats.steps, r.stats.kl_y);
   double right[3] = {}, count[3] = {};
   for (size_t b = 0; b < r.slots.size(); ++b) {
     const int base = test.baseTask(r.slots[b]);
