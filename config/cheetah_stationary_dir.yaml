@@ -4,6 +4,7 @@
 env:
   robot: half_cheetah         # models/half_cheetah.xml
   episode_length: 200          # steps of 0.05 s, then truncated
+  observe_forward_position: false   # as cheetah_stationary_vel.yaml (why: there)
   frame_skip: 5               # physics steps (0.01 s) per env step
   ctrl_cost_weight: 0.05      # reward -= weight * sum(a^2)
   reset_noise:
@@ -38,11 +39,11 @@ decoder:
 reconstruction:
   lr: 3.0e-4
   batch_size: 256
-  max_steps: 5000             # per epoch, fewer with early stopping
+  max_steps: 1000             # per epoch, fewer with early stopping (released: 5000)
   alpha_kl: 1e-2              # weight of KL(q(z|c,k) || p(z|k))
   beta_kl: 1e-2               # weight of KL(q(y|c) || uniform)
   validation_fraction: 0.2    # episodes held out for early stopping
-  patience: 500               # steps without a better validation loss
+  patience: 300               # steps without a better validation loss
 sac:
   hidden: [300, 300, 300]
   lr: 3.0e-4
@@ -54,11 +55,12 @@ train:
   seed: 0
   threads: 2                  # SAC and ELBO updates: 1 or 2 threads, the same result
   buffer_capacity: 1000000
-  collect_episodes: 40         # per epoch, each on a random training task
-  sac_steps: 2000             # per epoch
+  collect_episodes: 16         # per epoch, each on a random training task (released: 40)
+  sac_steps: 2000             # per epoch: 0.6 updates per env step (released: 0.25)
   sac_batch_size: 256
   checkpoint_every: 1         # epochs
   snapshot_buffer: true       # so that --resume continues with the same data
+  next_z: same                # SAC's target on the transition's own z (the default)
 eval:
   episodes: 5                 # on test tasks, with task switches and again without
   switching: {mode: time, min_interval_steps: 100, max_interval_steps: 200}
