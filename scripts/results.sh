@@ -38,6 +38,12 @@ bin=$ws/devel/lib/cemrl_ros
 "$bin/cemrl_eval" --checkpoint "$run/model.ckpt" --episodes "$episodes" --env-trigger \
   --trace "$out/eval_env.csv" | tee "$out/eval_env.txt"
 for kind in switch fixed env; do
+  # cheetah-continual-dir's fixed episodes all run forward: nothing to rank z against.
+  if [ "$(tail -n +2 "$out/eval_$kind.csv" | cut -d, -f4 | sort -u | wc -l)" -lt 2 ]; then
+    echo "eval_$kind: one task value only, no encoding plot" | tee "$out/${kind}_encoding.txt"
+    rm -f "$out/${kind}_encoding.png"
+    continue
+  fi
   python3 "$repo/scripts/plot_encoding.py" "$out/eval_$kind.csv" --out-prefix "$out/$kind" \
     --title "encodings, test tasks ($kind)" | tee "$out/${kind}_encoding.txt"
 done

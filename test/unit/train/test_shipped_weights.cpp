@@ -1,6 +1,7 @@
 // What weights/ promises a user: every shipped model loads with the config next to it,
 // the walker2d model walks and the hopper hops (both robots fall within a few dozen steps
-// without them).
+// without them), and the continual-direction cheetah turns back at its landmark.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -38,7 +39,7 @@ TEST(ShippedWeights, EveryModelLoadsWithTheConfigBesideIt) {
     EXPECT_GT(model->env_steps, 100000u) << "a trained model, not a pipeline check";
     ++models;
   }
-  EXPECT_GE(models, 5);
+  EXPECT_GE(models, 6);
 }
 
 struct EpisodeStats {
@@ -108,6 +109,52 @@ TEST(ShippedWeights, WalkerWalks) {
 // 0.4-1.5 m/s whatever the goal (1.4 m/s off after settling): the check is on hopping.
 TEST(ShippedWeights, HopperHops) {
   expectStaysUpAndMovesForward("hopper_non_stationary_vel", 300, 0.2);
+}
+
+// The continual-direction cheetah: every episode starts forward and only passing the
+// landmark ahead reveals the backward task, which training met only that way. With the
+// env's own trigger the model must run forward, turn at the landmark and run backward,
+// and the belief must tell the two directions apart. At 147k training steps: +4.40 m/s
+// forward and -4.66 m/s backward over these two episodes.
+TEST(ShippedWeights, ContinualCheetahTurnsBackAtTheLandmark) {
+  auto model = CemrlModel::load(packageDir() + "/weights/cheetah_continual_dir/model.ckpt");
+  const CemrlConfig& config = model->config();
+  ASSERT_EQ(config.env.trigger.mode, TriggerMode::Location);
+  Evaluator evaluator(config, *model);
+  constexpr int kTurn = 40;  // ticks after a flip that may still go the old way
+  struct Side { double velocity = 0; int ticks = 0; std::map<int, int> classes; };
+  std::map<double, Side> sides;  // by direction, over both episodes
+  std::map<int, int> since_flip;
+  std::map<int, double> direction;
+  evaluator.run(2, config.env.trigger, 1000000, [&](const EvalTick& tick) {
+    const Transition& t = *tick.transition;
+    if (t.reset) return;
+    const int e = tick.episode;
+    if (!direction.count(e) || direction[e] != t.task.params[0]) since_flip[e] = 0;
+    direction[e] = t.task.params[0];
+    if (++since_flip[e] <= kTurn) return;
+    Side& side = sides[t.task.params[0]];
+    side.velocity += t.forward_velocity;
+    ++side.ticks;
+    ++side.classes[tick.belief->most_likely_class];
+  });
+  ASSERT_EQ(sides.size(), 2u) << "both directions met: the landmark was reached";
+  const Side& backward = sides.at(-1.0);
+  const Side& forward = sides.at(+1.0);
+  ASSERT_GT(backward.ticks, 100);
+  ASSERT_GT(forward.ticks, 100);
+  std::printf("forward %.2f m/s over %d ticks, backward %.2f m/s over %d ticks\n",
+              forward.velocity / forward.ticks, forward.ticks,
+              backward.velocity / backward.ticks, backward.ticks);
+  EXPECT_GT(forward.velocity / forward.ticks, 1.0);
+  EXPECT_LT(backward.velocity / backward.ticks, -1.0);
+  // The class the belief names most on forward ticks is rare on backward ones.
+  const auto top = std::max_element(forward.classes.begin(), forward.classes.end(),
+                                    [](auto& a, auto& b) { return a.second < b.second; });
+  const double shared = backward.classes.count(top->first)
+                            ? double(backward.classes.at(top->first)) / backward.ticks : 0.0;
+  EXPECT_GT(double(top->second) / forward.ticks, 0.8);
+  EXPECT_LT(shared, 0.2);
 }
 
 }  // namespace
