@@ -1,5 +1,6 @@
 #include "cemrl/train/cemrl_config.h"
 
+#include <cmath>
 #include <sstream>
 #include <stdexcept>
 
@@ -76,6 +77,12 @@ CemrlConfig CemrlConfig::fromYaml(const YAML::Node& root) {
           "encoder num_classes in [1, " + std::to_string(kMaxClasses) + "], latent_dim in [1, " +
               std::to_string(kMaxLatent) + "], context_length in [1, " +
               std::to_string(kMaxContext) + "]");
+  // The floor bounds each transition's precision, so no single transition can outweigh
+  // the rest of its window; it must stay below the prior's variance to leave room to learn.
+  require(std::isfinite(c.encoder.prior_std) && c.encoder.prior_std > 0 &&
+              std::isfinite(c.encoder.variance_floor) && c.encoder.variance_floor > 0 &&
+              c.encoder.variance_floor < c.encoder.prior_std * c.encoder.prior_std,
+          "encoder prior_std must be > 0 and variance_floor in (0, prior_std^2)");
 
   ConfigReader dec(top.child("decoder"), "decoder");
   c.decoder.hidden = widths(dec, "hidden", c.decoder.hidden);

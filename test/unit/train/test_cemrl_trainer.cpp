@@ -250,6 +250,13 @@ TEST(CemrlConfig, RejectsUnknownSectionsAndKeys) {
   EXPECT_THROW(CemrlConfig::fromText("encoder: {hiden: [3]}\n"), std::invalid_argument);
   EXPECT_THROW(CemrlConfig::fromText("sac: {gamma: 2}\n"), std::invalid_argument);
   EXPECT_THROW(CemrlConfig::fromText("train: {threads: 3}\n"), std::invalid_argument);
+  for (const char* bad : {"encoder: {variance_floor: 0}\n", "encoder: {variance_floor: -1e-3}\n",
+                          "encoder: {variance_floor: .nan}\n", "encoder: {variance_floor: 0.3}\n",
+                          "encoder: {prior_std: 0}\n", "encoder: {prior_std: .inf}\n"}) {
+    EXPECT_THROW(CemrlConfig::fromText(bad), std::invalid_argument) << bad;
+  }
+  EXPECT_FLOAT_EQ(CemrlConfig::fromText("encoder: {variance_floor: 1e-3}\n").encoder.variance_floor,
+                  1e-3f);
   EXPECT_THROW(CemrlConfig::fromText("sac: {threads: 2}\n"), std::invalid_argument);
   EXPECT_EQ(CemrlConfig::fromText("train: {threads: 2}\n").encoder.threads, 2);
   const CemrlConfig c = CemrlConfig::fromText("env: {tasks: {family: goal_direction}}\n"
