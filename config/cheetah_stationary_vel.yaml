@@ -39,6 +39,7 @@ encoder:
   context_length: 10          # T transitions
   learned_prior: false        # false: p(z|k) = N(k, prior_std^2)
   prior_std: 0.5
+  # variance_floor: 1e-7     # per transition (released); 1e-3 tried, no better (docs/results.md)
 decoder:
   hidden: [200, 200]
   # state_dims: 20            # leading next-state dims predicted (default: all)
