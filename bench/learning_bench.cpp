@@ -317,7 +317,10 @@ void benchElbo(const Options& opt, const char* key, int enc_width, int dec_width
   });
 }
 
-void benchBelief(const Options& opt, const char* key, int t) {
+// One tick of the inference node: a new transition into the window, then the belief.
+// whole_window: the tick as it was before TaskInference kept its transitions' hidden
+// features, every transition of the window encoded anew (the same belief, bit for bit).
+void benchBelief(const Options& opt, const char* key, int t, bool whole_window) {
   std::mt19937_64 rng(4);
   cemrl::EncoderConfig ec;
   ec.input_dim = kFeature;
@@ -331,15 +334,29 @@ void benchBelief(const Options& opt, const char* key, int t) {
   cemrl::nn::fillNormal(mean, rng);
   cemrl::nn::fillUniform(stddev, rng, 0.5, 2.0);
   normalizer.set(mean, stddev);
+  // A pool of transitions to cycle through: a new one every tick.
+  constexpr int kPool = 64;
+  Eigen::MatrixXf states(kObs, kPool), actions(kAction, kPool), next_states(kObs, kPool);
+  Eigen::VectorXf rewards(kPool);
+  cemrl::nn::fillNormal(states, rng);
+  cemrl::nn::fillUniform(actions, rng, -1.0, 1.0);
+  cemrl::nn::fillNormal(next_states, rng);
+  cemrl::nn::fillNormal(rewards, rng);
   cemrl::TaskInference inference(encoder, normalizer, kObs, kAction);
-  Eigen::VectorXf s(kObs), a(kAction), s_next(kObs);
-  for (int i = 0; i < t; ++i) {  // a full window
-    cemrl::nn::fillNormal(s, rng);
-    cemrl::nn::fillUniform(a, rng, -1.0, 1.0);
-    cemrl::nn::fillNormal(s_next, rng);
-    inference.observe(s, a, static_cast<float>(cemrl::nn::standardNormal(rng)), s_next);
-  }
-  timeLatency(key, opt, [&] { return inference.infer().z[0]; });
+  Eigen::MatrixXf normalised;
+  cemrl::Belief belief;
+  int i = 0;
+  timeLatency(key, opt, [&] {
+    const int j = i++ % kPool;
+    inference.observe(states.col(j), actions.col(j), rewards[j], next_states.col(j));
+    if (!whole_window) return inference.infer().z[0];
+    const cemrl::ContextWindow& w = inference.window();
+    normalised = w.features();
+    normalizer.applyMasked(normalised, w.mask());
+    encoder.forward(normalised, w.mask());
+    cemrl::readBelief(encoder, 0, w.length(), belief);
+    return belief.z[0];
+  });
 }
 
 void benchPolicy(const Options& opt) {
@@ -414,8 +431,9 @@ int main(int argc, char** argv) {
   // two MLPs side by side.
   if (opt.wanted("elbo_200_2t")) benchElbo(opt, "elbo_200_2t", 200, 200, 20, 2);
   if (opt.wanted("elbo_470_2t")) benchElbo(opt, "elbo_470_2t", 470, 270, 8, 2);
-  if (opt.wanted("belief_t10")) benchBelief(opt, "belief_t10", 10);
-  if (opt.wanted("belief_t32")) benchBelief(opt, "belief_t32", 32);
+  if (opt.wanted("belief_t10")) benchBelief(opt, "belief_t10", 10, false);
+  if (opt.wanted("belief_t32")) benchBelief(opt, "belief_t32", 32, false);
+  if (opt.wanted("belief_t32_whole")) benchBelief(opt, "belief_t32_whole", 32, true);
   if (opt.wanted("policy_act")) benchPolicy(opt);
   return 0;
 }

@@ -263,22 +263,41 @@ def elbo_flops(enc_width, dec_width, batch, t=10, k=2, d=1):
 
 # ---------------------------------------------------------------------------- ticks
 class BeliefBaseline:
-    """One belief tick: normalise the window, encode T transitions, fuse, pick z."""
+    """One belief tick: a new transition into the window, normalise, encode, fuse, pick z.
 
-    def __init__(self, t, k=1, d=1):
+    incremental: encode only the new transition and keep the window's hidden features
+    (what TaskInference does); else encode every transition of the window at every tick.
+    """
+
+    POOL = 64
+
+    def __init__(self, t, incremental, k=1, d=1):
         self.k, self.d = k, d
+        self.incremental = incremental
         self.encoder = make_mlp([FEATURE, 200, 200, 200, k + 2 * k * d])
+        self.hidden, self.head = self.encoder[:-1], self.encoder[-1]
         self.mean = torch.randn(FEATURE)
         self.std = torch.rand(FEATURE) * 1.5 + 0.5
+        self.pool = torch.randn(self.POOL, FEATURE)  # a new transition every tick
+        self.i = 0
         self.window = torch.randn(t, FEATURE)
         self.mask = torch.ones(t, 1)
         self.count = self.mask.sum()
-
-    def infer(self):
-        k, d = self.k, self.d
         with torch.no_grad():
-            x = (self.window - self.mean) / self.std * self.mask
-            out = self.encoder(x)
+            self.features = self.hidden((self.window - self.mean) / self.std)
+
+    def tick(self):
+        k, d = self.k, self.d
+        new = self.pool[self.i % self.POOL].unsqueeze(0)
+        self.i += 1
+        with torch.no_grad():
+            if self.incremental:
+                h = self.hidden((new - self.mean) / self.std)
+                self.features = torch.cat([self.features[1:], h])
+                out = self.head(self.features)
+            else:
+                self.window = torch.cat([self.window[1:], new])
+                out = self.encoder((self.window - self.mean) / self.std * self.mask)
             p = torch.softmax(out[:, :k], -1)
             factor_var = F.softplus(out[:, k + k * d:]) + 1e-7
             q = (p * self.mask).sum(0) / self.count
@@ -347,9 +366,11 @@ def main():
         elbo = ElboBaseline(470, 270, adam_foreach)
         time_step("elbo_470", args, 8, elbo_flops(470, 270, BATCH), elbo.step)
     if wanted("belief_t10"):
-        time_latency("belief_t10", args, BeliefBaseline(10).infer)
+        time_latency("belief_t10", args, BeliefBaseline(10, True).tick)
     if wanted("belief_t32"):
-        time_latency("belief_t32", args, BeliefBaseline(32).infer)
+        time_latency("belief_t32", args, BeliefBaseline(32, True).tick)
+    if wanted("belief_t32_whole"):
+        time_latency("belief_t32_whole", args, BeliefBaseline(32, False).tick)
     if wanted("policy_act"):
         time_latency("policy_act", args, PolicyBaseline().act)
 

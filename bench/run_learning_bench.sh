@@ -134,7 +134,7 @@ STEPS = [("sac_update", "SAC update (B 256, 3x300)", "sac_update", "t1"),
          ("elbo_470", "ELBO step (enc 3x470, dec 2x270)", "elbo_470", "t1"),
          ("elbo_470_2t", "ELBO step 3x470, 2 threads", "elbo_470", "t2")]
 TICKS = [("belief_t10", "belief tick T=10 (3x200)"), ("belief_t32", "belief tick T=32 (3x200)"),
-         ("policy_act", "policy act, batch 1")]
+         ("belief_t32_whole", "belief T=32, whole window"), ("policy_act", "policy act, batch 1")]
 
 
 def best_torch(key, index):

@@ -52,8 +52,22 @@ class GmmEncoder {
   GmmEncoder(const EncoderConfig& config, std::mt19937_64& rng);
 
   void forward(const nn::ConstRef<Scalar>& contexts, const nn::ConstRef<Scalar>& mask);
+
+  // The per-tick path in two parts (TaskInference). A transition's factor depends on that
+  // transition alone, so a tick need only encode its new transition: encodeHidden runs
+  // the shared MLP's hidden layers (all but its output layer) on some context columns
+  // into `hidden` (lastHiddenWidth() x columns), each column with the bits it has inside
+  // a forward() of `window_columns` columns (nn::gemmColumnsAsIn); forwardFromHidden then
+  // gives forward()'s outputs from the hidden features of whole windows (the output layer
+  // and the fusion), the same as forward() on their contexts. Inference only: backward()
+  // refuses to follow it.
+  void encodeHidden(const nn::ConstRef<Scalar>& contexts, Eigen::Index window_columns,
+                    Mat& hidden);
+  void forwardFromHidden(const nn::ConstRef<Scalar>& hidden, const nn::ConstRef<Scalar>& mask);
+  Eigen::Index lastHiddenWidth() const { return mlp_.layers().back().inFeatures(); }
+
   // Gradients of a loss w.r.t. the three outputs; accumulates parameter gradients.
-  // Windows without transitions get no gradient.
+  // Windows without transitions get no gradient. Only after forward().
   void backward(const nn::ConstRef<Scalar>& d_class_probs, const nn::ConstRef<Scalar>& d_means,
                 const nn::ConstRef<Scalar>& d_variances);
   void zeroGrad();
@@ -80,6 +94,11 @@ class GmmEncoder {
 
  private:
   void computePrior();
+  void checkWindows(const char* what, const char* rows_name, Eigen::Index rows,
+                    Eigen::Index expected_rows, Eigen::Index columns,
+                    const nn::ConstRef<Scalar>& mask) const;
+  // forward() from the MLP's outputs: heads, fusion, class average, prior for empty windows.
+  void fuse(const Mat& out, const nn::ConstRef<Scalar>& mask);
 
   EncoderConfig config_;
   int K_, D_, T_;
@@ -88,6 +107,8 @@ class GmmEncoder {
   nn::TaskPair pair_;
   Eigen::Index split_ = 0;  // first column of the replica's half; 0: not split
   Mat out_;                 // both halves' outputs side by side
+  bool backward_ready_ = false;  // the last forward was forward(), not forwardFromHidden()
+  Mat tick_hidden_[2];           // encodeHidden's layer outputs, alternating
   nn::Softmax<Scalar> softmax_;
   nn::SoftplusVariance<Scalar> variance_head_;
   nn::GaussianFusion<Scalar> fusion_;

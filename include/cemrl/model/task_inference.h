@@ -20,19 +20,28 @@ struct Belief {
 };
 
 // Online task inference for one running episode: the context window of the last T
-// transitions, normalised and encoded at every tick (batch 1, no allocation once warm).
+// transitions and the belief over it at every tick (no allocation once warm).
+//
+// A transition's factor depends on that transition alone, so the window keeps each
+// transition's hidden features (the encoder's MLP up to its output layer) and a tick
+// encodes only the transitions observed since the last infer(); the output layer and the
+// fusion run over the whole window (GmmEncoder::encodeHidden / forwardFromHidden). With
+// our float kernel in the build the belief has the bits of encoding the whole window at
+// every tick (GmmEncoder::forward), at about 1/T of its matrix products; elsewhere it is
+// equal to rounding.
 class TaskInference {
  public:
-  // Encoder and normaliser are borrowed: they must outlive this object.
+  // Encoder and normaliser are borrowed: they must outlive this object and keep their
+  // parameters while it lives (make a new one after a training step or a reload).
   TaskInference(GmmEncoder<float>& encoder, const Normalizer& normalizer, int obs_dim,
                 int action_dim);
 
-  void reset() { window_.clear(); }
+  void reset();
+  // Throws std::invalid_argument on wrong sizes or non-finite values (ContextWindow::push);
+  // the window and the belief stay as they were then.
   void observe(const Eigen::Ref<const Eigen::VectorXf>& state,
                const Eigen::Ref<const Eigen::VectorXf>& action, float reward,
-               const Eigen::Ref<const Eigen::VectorXf>& next_state) {
-    window_.push(state, action, reward, next_state);
-  }
+               const Eigen::Ref<const Eigen::VectorXf>& next_state);
   // Belief from the current window (the prior when it is empty).
   const Belief& infer();
   const ContextWindow& window() const { return window_; }
@@ -41,7 +50,9 @@ class TaskInference {
   GmmEncoder<float>& encoder_;
   const Normalizer& normalizer_;
   ContextWindow window_;
-  Eigen::MatrixXf normalised_;
+  Eigen::MatrixXf hidden_;  // hidden features, column k for the window's column k
+  int pending_ = 0;         // the newest columns, not encoded yet
+  Eigen::MatrixXf normalised_, fresh_hidden_;
   Belief belief_;
 };
 

@@ -17,4 +17,14 @@ template <typename Scalar>
 void gemm(Matrix<Scalar>& c, const ConstRef<Scalar>& a, bool transpose_a,
           const ConstRef<Scalar>& b, bool transpose_b, bool accumulate);
 
+// c = a * b with every column as gemm rounds it inside a product of `reference_cols`
+// columns. Where gemm picks our float kernel for that shape, ours runs here too, even on
+// one column: its columns depend only on their own column of b, never on the column count
+// or position, so a few new columns of a window can be computed apart from the rest and
+// give the same bits. Elsewhere (Eigen's kernel, no float kernel in the build) this is
+// gemm on these columns, equal to rounding only.
+template <typename Scalar>
+void gemmColumnsAsIn(Matrix<Scalar>& c, const ConstRef<Scalar>& a, const ConstRef<Scalar>& b,
+                     Index reference_cols);
+
 }  // namespace cemrl::nn

@@ -1,5 +1,7 @@
 #include "cemrl/model/gmm_encoder.h"
 
+#include "cemrl/nn/gemm.h"
+
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -68,22 +70,22 @@ void GmmEncoder<Scalar>::computePrior() {
 }
 
 template <typename Scalar>
+void GmmEncoder<Scalar>::checkWindows(const char* what, const char* rows_name, Eigen::Index rows,
+                                      Eigen::Index expected_rows, Eigen::Index columns,
+                                      const nn::ConstRef<Scalar>& mask) const {
+  if (rows != expected_rows || mask.rows() != T_ || columns != mask.cols() * T_) {
+    throw std::invalid_argument(
+        std::string("GmmEncoder::") + what + ": contexts " + std::to_string(rows) + "x" +
+        std::to_string(columns) + " and mask " + std::to_string(mask.rows()) + "x" +
+        std::to_string(mask.cols()) + " do not fit " + rows_name + " " +
+        std::to_string(expected_rows) + " and T " + std::to_string(T_));
+  }
+}
+
+template <typename Scalar>
 void GmmEncoder<Scalar>::forward(const nn::ConstRef<Scalar>& contexts,
                                  const nn::ConstRef<Scalar>& mask) {
-  if (contexts.rows() != config_.input_dim || mask.rows() != T_ ||
-      contexts.cols() != mask.cols() * T_) {
-    throw std::invalid_argument(
-        "GmmEncoder::forward: contexts " + std::to_string(contexts.rows()) + "x" +
-        std::to_string(contexts.cols()) + " and mask " + std::to_string(mask.rows()) + "x" +
-        std::to_string(mask.cols()) + " do not fit input_dim " +
-        std::to_string(config_.input_dim) + " and T " + std::to_string(T_));
-  }
-  const Eigen::Index B = mask.cols();
-  const int KD = K_ * D_;
-  if (config_.learned_prior) computePrior();  // its parameters move with every step
-  mask_ = mask;
-  count_ = mask.colwise().sum();
-
+  checkWindows("forward", "input_dim", contexts.rows(), config_.input_dim, contexts.cols(), mask);
   const Eigen::Index columns = contexts.cols();
   split_ = columns >= kSplitColumns ? columns / 2 : 0;
   if (split_ > 0) {
@@ -97,7 +99,58 @@ void GmmEncoder<Scalar>::forward(const nn::ConstRef<Scalar>& contexts,
     out_.leftCols(split_) = mlp_.output();
     out_.rightCols(columns - split_) = replica_.output();
   }
-  const Mat& out = split_ > 0 ? out_ : mlp_.forward(contexts);
+  fuse(split_ > 0 ? out_ : mlp_.forward(contexts), mask);
+  backward_ready_ = true;
+}
+
+template <typename Scalar>
+void GmmEncoder<Scalar>::encodeHidden(const nn::ConstRef<Scalar>& contexts,
+                                      Eigen::Index window_columns, Mat& hidden) {
+  if (contexts.rows() != config_.input_dim) {
+    throw std::invalid_argument("GmmEncoder::encodeHidden: contexts have " +
+                                std::to_string(contexts.rows()) + " rows, expected " +
+                                std::to_string(config_.input_dim));
+  }
+  // Linear::forward then ReLU, as in Mlp::forward, one hidden layer at a time.
+  const auto& layers = mlp_.layers();
+  const std::size_t hidden_layers = layers.size() - 1;
+  if (hidden_layers == 0) {
+    hidden = contexts;
+    return;
+  }
+  for (std::size_t i = 0; i < hidden_layers; ++i) {
+    Mat& y = i + 1 == hidden_layers ? hidden : tick_hidden_[i % 2];
+    y.resize(layers[i].outFeatures(), contexts.cols());
+    if (i == 0) {
+      nn::gemmColumnsAsIn<Scalar>(y, layers[i].weight(), contexts, window_columns);
+    } else {
+      nn::gemmColumnsAsIn<Scalar>(y, layers[i].weight(), tick_hidden_[(i - 1) % 2],
+                                  window_columns);
+    }
+    y.colwise() += layers[i].bias();
+    y = y.cwiseMax(Scalar(0));
+  }
+}
+
+template <typename Scalar>
+void GmmEncoder<Scalar>::forwardFromHidden(const nn::ConstRef<Scalar>& hidden,
+                                           const nn::ConstRef<Scalar>& mask) {
+  checkWindows("forwardFromHidden", "the last hidden width", hidden.rows(), lastHiddenWidth(), hidden.cols(), mask);
+  backward_ready_ = false;
+  const nn::Linear<Scalar>& head = mlp_.layers().back();
+  out_.resize(head.outFeatures(), hidden.cols());
+  nn::gemm<Scalar>(out_, head.weight(), false, hidden, false, false);
+  out_.colwise() += head.bias();
+  fuse(out_, mask);
+}
+
+template <typename Scalar>
+void GmmEncoder<Scalar>::fuse(const Mat& out, const nn::ConstRef<Scalar>& mask) {
+  const Eigen::Index B = mask.cols();
+  const int KD = K_ * D_;
+  if (config_.learned_prior) computePrior();  // its parameters move with every step
+  mask_ = mask;
+  count_ = mask.colwise().sum();
   const Mat& p = softmax_.forward(out.topRows(K_));
   const Mat& v = variance_head_.forward(out.bottomRows(KD));
 
@@ -139,6 +192,10 @@ template <typename Scalar>
 void GmmEncoder<Scalar>::backward(const nn::ConstRef<Scalar>& d_class_probs,
                                   const nn::ConstRef<Scalar>& d_means,
                                   const nn::ConstRef<Scalar>& d_variances) {
+  if (!backward_ready_) {
+    throw std::logic_error("GmmEncoder::backward: the last forward was forwardFromHidden "
+                           "(inference only); run forward() first");
+  }
   const Eigen::Index B = mask_.cols();
   const int KD = K_ * D_;
   fusion_.backward(d_means, d_variances);

@@ -76,6 +76,32 @@ void gemm(Matrix<Scalar>& c, const ConstRef<Scalar>& a, bool transpose_a,
   else kernel<Scalar, kRow, kRow>(c, a, b, k);
 }
 
+template <typename Scalar>
+void gemmColumnsAsIn(Matrix<Scalar>& c, const ConstRef<Scalar>& a, const ConstRef<Scalar>& b,
+                     Index reference_cols) {
+  const Index m = a.rows(), k = a.cols(), n = b.cols();
+  if constexpr (std::is_same_v<Scalar, float>) {
+    // gemm's own routing for the reference shape (it sends one column to Eigen's gemv).
+    const bool reference_on_ours = reference_cols > 1 && m > 1 && k > 0 &&
+                                   m + reference_cols + k >= 20 &&
+                                   sgemmKernelPays(m, reference_cols, k, false);
+    if (reference_on_ours && n > 0) {
+      if (b.rows() != k || c.rows() != m || c.cols() != n)
+        throwShape("gemmColumnsAsIn", "cannot multiply " + shapeString(m, k) + " by " +
+                                          shapeString(b.rows(), n) + " into " +
+                                          shapeString(c.rows(), c.cols()));
+      sgemmBlocked(m, n, k, a.data(), a.outerStride(), false, b.data(), b.outerStride(), false,
+                   c.data(), c.outerStride(), false);
+      return;
+    }
+  }
+  gemm<Scalar>(c, a, false, b, false, false);
+}
+
+template void gemmColumnsAsIn<float>(Matrix<float>&, const ConstRef<float>&,
+                                     const ConstRef<float>&, Index);
+template void gemmColumnsAsIn<double>(Matrix<double>&, const ConstRef<double>&,
+                                      const ConstRef<double>&, Index);
 template void gemm<float>(Matrix<float>&, const ConstRef<float>&, bool, const ConstRef<float>&,
                           bool, bool);
 template void gemm<double>(Matrix<double>&, const ConstRef<double>&, bool,

@@ -257,6 +257,48 @@ void packB(const float* b, Index ldb, bool transpose, Index p0, Index kc, Index 
                             nc, kc, dst);
 }
 
+// One column, A read in place: y (+)= A x with each element summed as the micro-kernels
+// sum it (from zero, one FMA per depth in order, a block of kKc at a time, the blocks
+// added to y in order), so a column alone has the bits it has inside a product of many
+// (nn::gemmColumnsAsIn) without the 5 or 11 other columns of a tile. Lanes are
+// independent scalars, so 8-wide AVX2 registers give the AVX-512 kernel's bits too.
+void gemvAsKernel(Index m, Index k, const float* a, Index lda, const float* x, Index x_step,
+                  float* y, bool accumulate) {
+  constexpr Index kKc = Kernel::kKc, kChunk = 32;  // 4 accumulators of 8 rows
+  for (Index p0 = 0; p0 < k; p0 += kKc) {
+    const Index kc = std::min(kKc, k - p0);
+    const bool overwrite = !accumulate && p0 == 0;
+    for (Index r0 = 0; r0 < m; r0 += kChunk) {
+      const Index rows = std::min(kChunk, m - r0);
+      __m256i mask[4];
+      __m256 acc[4];
+      for (int v = 0; v < 4; ++v) {
+        const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+        const int left = static_cast<int>(std::clamp<Index>(rows - 8 * v, 0, 8));
+        mask[v] = _mm256_cmpgt_epi32(_mm256_set1_epi32(left), lane);
+        acc[v] = _mm256_setzero_ps();
+      }
+      const float* ap = a + r0 + p0 * lda;
+      for (Index p = 0; p < kc; ++p, ap += lda) {
+        const __m256 xp = _mm256_broadcast_ss(x + (p0 + p) * x_step);
+        if (rows == kChunk) {
+          for (int v = 0; v < 4; ++v)
+            acc[v] = _mm256_fmadd_ps(_mm256_loadu_ps(ap + 8 * v), xp, acc[v]);
+        } else {
+          for (int v = 0; v < 4; ++v)
+            acc[v] = _mm256_fmadd_ps(_mm256_maskload_ps(ap + 8 * v, mask[v]), xp, acc[v]);
+        }
+      }
+      for (int v = 0; v < 4; ++v) {
+        float* yv = y + r0 + 8 * v;
+        __m256 out = acc[v];
+        if (!overwrite) out = _mm256_add_ps(_mm256_maskload_ps(yv, mask[v]), out);
+        _mm256_maskstore_ps(yv, mask[v], out);
+      }
+    }
+  }
+}
+
 }  // namespace
 
 const char* sgemmKernelName() { return Kernel::kName; }
@@ -276,6 +318,10 @@ void sgemmBlocked(Index m, Index n, Index k, const float* a, Index lda, bool tra
   if (k <= 0) {
     if (!accumulate)
       for (Index j = 0; j < n; ++j) std::fill(c + j * ldc, c + j * ldc + m, 0.0f);
+    return;
+  }
+  if (n == 1 && !transpose_a) {
+    gemvAsKernel(m, k, a, lda, b, transpose_b ? ldb : 1, c, accumulate);
     return;
   }
   const Index kc_max = std::min(k, kKc);

@@ -125,3 +125,35 @@ TEST(Gemm, ShapeErrorsThrow) {
   EXPECT_THROW(gemm<double>(c, Matrix<double>::Ones(3, 5), false, Matrix<double>::Ones(5, 5), false, false),
                std::invalid_argument);
 }
+
+TEST(Gemm, ColumnsAsInTheirWindowsProduct) {
+  // A window's new columns computed alone must carry the bits they have in the product
+  // of the whole window (a belief tick encodes only its new transition). Depths past one
+  // of our kernel's blocks (256) included, where a matrix-vector product sums otherwise.
+  std::mt19937_64 rng(21);
+  for (Index k : {47, 200, 300, 470}) {
+    for (Index window : {2, 10, 32}) {
+      const Matrix<float> a = randn<float>(200, k, rng), b = randn<float>(k, window, rng);
+      Matrix<float> whole(200, window);
+      gemm<float>(whole, a, false, b, false, false);
+      for (Index n : {Index(1), window / 2}) {
+        Matrix<float> part(200, n);
+        gemmColumnsAsIn<float>(part, a, b.rightCols(n), window);
+        if (haveSgemmKernel()) {
+          EXPECT_TRUE(part == whole.rightCols(n)) << "k " << k << ", window " << window;
+        } else {
+          EXPECT_TRUE(part.isApprox(whole.rightCols(n), 1e-5f)) << "k " << k;
+        }
+      }
+    }
+  }
+  // Narrow products stay on Eigen's kernel, as gemm routes them; doubles too.
+  const Matrix<double> a = randn<double>(6, 30, rng), b = randn<double>(30, 4, rng);
+  Matrix<double> whole(6, 4), part(6, 1);
+  gemm<double>(whole, a, false, b, false, false);
+  gemmColumnsAsIn<double>(part, a, b.rightCols(1), 4);
+  EXPECT_TRUE(part.isApprox(whole.rightCols(1), 1e-12));
+  Matrix<float> wrong(5, 1);
+  EXPECT_THROW(gemmColumnsAsIn<float>(wrong, randn<float>(200, 47, rng), randn<float>(47, 1, rng), 10),
+               std::invalid_argument);
+}

@@ -8,6 +8,9 @@
 #include <cstddef>
 #include <random>
 
+#include "cemrl/data/normalizer.h"
+#include "cemrl/model/gmm_encoder.h"
+#include "cemrl/model/task_inference.h"
 #include "cemrl/nn/adam.h"
 #include "cemrl/nn/categorical_kl.h"
 #include "cemrl/nn/gaussian_fusion.h"
@@ -158,6 +161,26 @@ TEST(NoAllocation, EncoderTerms) {
               fusion.backward(sample.meanGrad(), sample.varianceGrad());
               mse.forwardPerSample(sample.sample(), d);
               mse.backwardPerSample(w);
+            }),
+            0);
+}
+
+TEST(NoAllocation, BeliefTick) {
+  // One tick of the inference node: a new transition into the window, then the belief.
+  std::mt19937_64 rng(6);
+  cemrl::EncoderConfig config;
+  config.input_dim = 47;
+  config.num_classes = 2;
+  config.context_length = 10;
+  cemrl::GmmEncoder<float> encoder(config, rng);
+  cemrl::Normalizer normalizer(47);
+  cemrl::TaskInference inference(encoder, normalizer, 20, 6);
+  const Eigen::VectorXf s = Eigen::VectorXf::Ones(20), a = Eigen::VectorXf::Zero(6);
+  for (int k = 0; k < 12; ++k) inference.observe(s, a, 0.5f, s);  // a full window
+  inference.infer();  // encodes the whole window once; from here on one column a tick
+  EXPECT_EQ(allocationsInSteadyState([&] {
+              inference.observe(s, a, 0.5f, s);
+              inference.infer();
             }),
             0);
 }
