@@ -85,7 +85,8 @@ void GmmEncoder<Scalar>::checkWindows(const char* what, const char* rows_name, E
 template <typename Scalar>
 void GmmEncoder<Scalar>::forward(const nn::ConstRef<Scalar>& contexts,
                                  const nn::ConstRef<Scalar>& mask) {
-  checkWindows("forward", "input_dim", contexts.rows(), config_.input_dim, contexts.cols(), mask);
+  checkWindows("forward", "input_dim", contexts.rows(), config_.input_dim, contexts.cols(),
+               mask);
   const Eigen::Index columns = contexts.cols();
   split_ = columns >= kSplitColumns ? columns / 2 : 0;
   if (split_ > 0) {
@@ -135,13 +136,11 @@ void GmmEncoder<Scalar>::encodeHidden(const nn::ConstRef<Scalar>& contexts,
 template <typename Scalar>
 void GmmEncoder<Scalar>::forwardFromHidden(const nn::ConstRef<Scalar>& hidden,
                                            const nn::ConstRef<Scalar>& mask) {
-  checkWindows("forwardFromHidden", "the last hidden width", hidden.rows(), lastHiddenWidth(), hidden.cols(), mask);
+  checkWindows("forwardFromHidden", "the last hidden width", hidden.rows(), lastHiddenWidth(),
+               hidden.cols(), mask);
   backward_ready_ = false;
-  const nn::Linear<Scalar>& head = mlp_.layers().back();
-  out_.resize(head.outFeatures(), hidden.cols());
-  nn::gemm<Scalar>(out_, head.weight(), false, hidden, false, false);
-  out_.colwise() += head.bias();
-  fuse(out_, mask);
+  // Linear::forward keeps this input for a backward pass, which backward_ready_ refuses.
+  fuse(mlp_.layers().back().forward(hidden), mask);
 }
 
 template <typename Scalar>

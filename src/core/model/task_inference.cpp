@@ -22,7 +22,9 @@ void TaskInference::observe(const Eigen::Ref<const Eigen::VectorXf>& state,
                             const Eigen::Ref<const Eigen::VectorXf>& action, float reward,
                             const Eigen::Ref<const Eigen::VectorXf>& next_state) {
   window_.push(state, action, reward, next_state);
-  // The same shift as the window's: oldest column out, the new one (encoded later) last.
+  // The same shift as the window's (oldest column out, the new one, encoded later, last)
+  // rather than a ring: the output layer's product then sees every transition at the
+  // column it has in the whole window, which is where its rounding was taken.
   const Eigen::Index h = hidden_.rows(), t = hidden_.cols();
   std::memmove(hidden_.data(), hidden_.data() + h, sizeof(float) * h * (t - 1));
   pending_ = std::min(pending_ + 1, window_.capacity());

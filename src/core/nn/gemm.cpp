@@ -33,6 +33,10 @@ void kernel(Matrix<Scalar>& c, const ConstRef<Scalar>& a, const ConstRef<Scalar>
           1, c.outerStride(), Scalar(1), blocking);
 }
 
+// Eigen's own choice of the coefficient-wise or matrix-vector path (no heap use);
+// 20 is EIGEN_GEMM_TO_COEFFBASED_THRESHOLD.
+bool eigenDirect(Index m, Index n, Index k) { return m == 1 || n == 1 || m + n + k < 20 || k == 0; }
+
 template <typename Scalar, typename A, typename B>
 void eigenProduct(Matrix<Scalar>& c, const A& a, const B& b, bool accumulate) {
   if (accumulate) c.noalias() += a * b;
@@ -51,9 +55,7 @@ void gemm(Matrix<Scalar>& c, const ConstRef<Scalar>& a, bool transpose_a,
   if (k != kb || c.rows() != m || c.cols() != n)
     throwShape("gemm", "cannot multiply " + shapeString(m, k) + " by " + shapeString(kb, n) +
                            " into " + shapeString(c.rows(), c.cols()));
-  // Eigen's own choice of the coefficient-wise or matrix-vector path (no heap use);
-  // 20 is EIGEN_GEMM_TO_COEFFBASED_THRESHOLD.
-  if (m == 1 || n == 1 || m + n + k < 20 || k == 0) {
+  if (eigenDirect(m, n, k)) {
     if (!transpose_a && !transpose_b) eigenProduct(c, a, b, accumulate);
     else if (transpose_a && !transpose_b) eigenProduct(c, a.transpose(), b, accumulate);
     else if (!transpose_a) eigenProduct(c, a, b.transpose(), accumulate);
@@ -81,11 +83,9 @@ void gemmColumnsAsIn(Matrix<Scalar>& c, const ConstRef<Scalar>& a, const ConstRe
                      Index reference_cols) {
   const Index m = a.rows(), k = a.cols(), n = b.cols();
   if constexpr (std::is_same_v<Scalar, float>) {
-    // gemm's own routing for the reference shape (it sends one column to Eigen's gemv).
-    const bool reference_on_ours = reference_cols > 1 && m > 1 && k > 0 &&
-                                   m + reference_cols + k >= 20 &&
-                                   sgemmKernelPays(m, reference_cols, k, false);
-    if (reference_on_ours && n > 0) {
+    // gemm's routing for the reference shape (it sends one column to Eigen's gemv).
+    if (n > 0 && !eigenDirect(m, reference_cols, k) &&
+        sgemmKernelPays(m, reference_cols, k, false)) {
       if (b.rows() != k || c.rows() != m || c.cols() != n)
         throwShape("gemmColumnsAsIn", "cannot multiply " + shapeString(m, k) + " by " +
                                           shapeString(b.rows(), n) + " into " +
