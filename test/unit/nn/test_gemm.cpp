@@ -154,6 +154,6 @@ TEST(Gemm, ColumnsAsInTheirWindowsProduct) {
   gemmColumnsAsIn<double>(part, a, b.rightCols(1), 4);
   EXPECT_TRUE(part.isApprox(whole.rightCols(1), 1e-12));
   Matrix<float> wrong(5, 1);
-  EXPECT_THROW(gemmColumnsAsIn<float>(wrong, randn<float>(200, 47, rng), randn<float>(47, 1, rng), 10),
-               std::invalid_argument);
+  const Matrix<float> w = randn<float>(200, 47, rng), x = randn<float>(47, 1, rng);
+  EXPECT_THROW(gemmColumnsAsIn<float>(wrong, w, x, 10), std::invalid_argument);
 }
