@@ -51,6 +51,8 @@ std::string describe(const Transition& t) {
 
 bool isFinal(const Transition& t) { return t.done || t.truncated; }
 
+int g_episode_length = 0;  // the sim's env/episode_length
+
 // The policy side of the sim: logs every transition, in arrival (= publishing) order,
 // and answers it at once (auto) or leaves the answer to the test (manual).
 class Policy {
@@ -116,13 +118,18 @@ class Policy {
 
   // Switches to manual answers and returns the index of the next transition the sim
   // waits on (not an episode's last one, which nothing waits for), fresh: the whole
-  // action timeout is still ahead. kNone if none comes.
-  size_t hold(double action_timeout) {
+  // action timeout is still ahead. kNone if none comes. The held transition leaves room
+  // for `steps` answered steps before the episode ends, so that a test that answers it
+  // and then the transition after it does not run into a reset; transitions skipped for
+  // that are answered at once with the cruise action.
+  size_t hold(double action_timeout, int steps = 1) {
     setAuto(false);
     for (size_t i = size();; ++i) {
       const Received r = at(i, action_timeout + kPatience);
       if (!r.msg) return kNone;
-      if (!isFinal(*r.msg)) return i;
+      if (isFinal(*r.msg)) continue;
+      if (static_cast<int>(r.msg->step) + steps <= g_episode_length) return i;
+      answer(*r.msg, kCruise);
     }
   }
 
@@ -166,7 +173,6 @@ class Policy {
 };
 
 Policy* g_policy = nullptr;
-int g_episode_length = 0;
 double g_action_timeout = 0.0;
 
 // What every single transition must look like.
@@ -264,15 +270,11 @@ class SimLockstep : public testing::Test {
   // steps with zeros.
   void expectTimeout(const std::function<void(const Transition&)>& answers) {
     // Make the current action non-zero first, so that zeros can only mean timeout.
-    size_t i = kNone;
-    Received first;
-    for (int tries = 0; tries < 3 && !(first.msg && !isFinal(*first.msg)); ++tries) {
-      i = policy().hold(g_action_timeout);
-      ASSERT_NE(i, kNone) << "no transition";
-      first = stepHeld(i, kProbe);
-      ASSERT_TRUE(first.msg);
-    }
-    // An episode's last step is not waited on: that one tells nothing.
+    // An episode's last step is not waited on: that one would tell nothing.
+    const size_t i = policy().hold(g_action_timeout, 2);
+    ASSERT_NE(i, kNone) << "no transition";
+    const Received first = stepHeld(i, kProbe);
+    ASSERT_TRUE(first.msg);
     ASSERT_FALSE(isFinal(*first.msg));
     answers(*first.msg);
     const Received next = policy().at(i + 2, g_action_timeout + kPatience);
@@ -365,7 +367,7 @@ TEST_F(SimLockstep, TimesOutWithZeroAction) {
 }
 
 TEST_F(SimLockstep, SetTaskAppliesFromTheNextTransition) {
-  const size_t i = policy().hold(g_action_timeout);
+  const size_t i = policy().hold(g_action_timeout, 2);
   ASSERT_NE(i, kNone) << "no transition";
   const Transition held = *policy().at(i, 0).msg;
   ASSERT_NE(held.task.params, Actions{2.5}) << "test needs another task to start with";
@@ -529,7 +531,7 @@ TEST_F(SimLockstep, RejectsMalformedActionsAndKeepsRunning) {
     policy().answer(t, {nan, 0, 0, 0, 0, 0});
   }));
   // Bad answers before a good one: the good one still steps it.
-  const size_t i = policy().hold(g_action_timeout);
+  const size_t i = policy().hold(g_action_timeout, 2);
   ASSERT_NE(i, kNone);
   const Transition held = *policy().at(i, 0).msg;
   policy().answer(held, {0.1, 0.2, 0.3});                   // wrong length
