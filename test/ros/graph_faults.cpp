@@ -32,9 +32,11 @@ using cemrl_ros::Transition;
 using diagnostic_msgs::DiagnosticStatus;
 
 constexpr double kPatience = 30.0;  // s, for anything on a loaded CI machine
-// graph_faults.test sets the sim's action timeout to 0.2 s: a respawn (process start,
-// ROS handshake, checkpoint load, about a second here) costs ~5 ticks. The bound leaves
-// room for a loaded machine.
+// graph_faults.test sets the sim's action timeout to 0.5 s, five times the policy's
+// belief timeout, so that a policy on its fallback still answers in time while a
+// respawn loads the CPU. A respawn (process start, ROS handshake, checkpoint load, about
+// a second here) costs ~2 ticks of a dead policy, ~10 of a dead inference node. The
+// bound leaves room for a loaded machine.
 constexpr size_t kMaxGapTicks = 100;
 constexpr size_t kTicksAfter = 50;  // ticks the loop must run normally after a fault
 constexpr int kContext = 10;        // T of the shipped model
@@ -196,6 +198,15 @@ TEST_F(GraphFaults, DivergenceEndsTheEpisodeFlaggedAndTheLoopGoesOn) {
 struct Gap {
   size_t first = 0, resumed = 0;
   size_t ticks() const { return resumed - first; }
+  // Ticks of the gap for which `pred` holds. A counter is compared with this, not with
+  // ticks(): an episode boundary in the gap adds a reset marker (no wait, no timeout)
+  // and a final transition (no answer, no fallback).
+  size_t count(Loop& loop, const std::function<bool(const Transition&)>& pred) const {
+    auto lock = loop.lock();
+    size_t n = 0;
+    for (size_t i = first; i < resumed; ++i) n += pred(loop.transition(i)) ? 1 : 0;
+    return n;
+  }
 };
 bool killAndMeasure(Loop& loop, const std::string& node,
                     const std::function<bool(size_t)>& normal, Gap& gap) {
@@ -241,10 +252,13 @@ TEST_F(GraphFaults, PolicyRestartResumesTheLoopAndTheSimCountsTheGap) {
   ROS_INFO("graph_faults: policy restart: %zu ticks without actions", gap.ticks());
   EXPECT_LE(gap.ticks(), kMaxGapTicks);
   // The diagnostics show the gap: one timeout per tick without an action.
+  const auto timeouts = static_cast<long long>(
+      gap.count(*loop_, [](const Transition& t) { return !t.reset && isZero(t.action); }));
   ASSERT_TRUE(loop_->waitUntil([&] {
     return loop_->counter("simulation", "missing actions (timeout / stale)") >=
-           timeouts_before + static_cast<long long>(gap.ticks());
-  })) << "the sim's missing-actions counter does not show the " << gap.ticks() << "-tick gap";
+           timeouts_before + timeouts;
+  })) << "the sim's missing-actions counter does not show the " << timeouts
+      << " ticks without an action";
 }
 
 TEST_F(GraphFaults, InferenceRestartKeepsThePolicyActingAndBeliefsResume) {
@@ -288,10 +302,13 @@ TEST_F(GraphFaults, InferenceRestartKeepsThePolicyActingAndBeliefsResume) {
   }
   EXPECT_TRUE(refilled) << "the context never refilled to " << kContext;
   lock.unlock();
-  ASSERT_TRUE(loop_->waitUntil(
-      [&] { return fallbacks() >= before + static_cast<long long>(gap.ticks()); }))
+  // The policy answers every tick but an episode's last one.
+  const auto answered_in_gap = static_cast<long long>(
+      gap.count(*loop_, [](const Transition& t) { return !t.done && !t.truncated; }));
+  ASSERT_TRUE(loop_->waitUntil([&] { return fallbacks() >= before + answered_in_gap; }))
       << "the policy's diagnostics do not count the actions taken without a fresh belief: "
-      << fallbacks() << " now, " << before << " before the " << gap.ticks() << "-tick gap";
+      << fallbacks() << " now, " << before << " before the " << answered_in_gap
+      << " answered ticks of the gap";
 }
 
 }  // namespace

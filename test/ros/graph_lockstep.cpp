@@ -628,8 +628,15 @@ TEST_F(GraphLockstep, AnswersEveryTransitionOnceWithTheCheckpointsOutput) {
 TEST_F(GraphLockstep, LiveTaskChangeShowsUpInTheGroundTruth) {
   // Paused, so that the change lands inside the running episode (a reset would drop it).
   ASSERT_TRUE(graph().pause(true));
-  ros::WallDuration(0.3).sleep();  // answers and transitions in flight arrive
-  const size_t n = graph().size();
+  // Answers and transitions in flight arrive: wait until nothing came for 0.3 s.
+  size_t n = graph().size();
+  for (const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(kPatience);
+       ros::WallTime::now() < deadline;) {
+    ros::WallDuration(0.3).sleep();
+    const size_t now = graph().size();
+    if (now == n) break;
+    n = now;
+  }
   ASSERT_GT(n, 0u);
   EXPECT_NE(graph().log().transitions.back()->task.params, std::vector<double>{2.25})
       << "the test needs another task to start with";

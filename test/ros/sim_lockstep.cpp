@@ -389,6 +389,14 @@ TEST_F(SimLockstep, SetTaskAppliesFromTheNextTransition) {
 }
 
 TEST_F(SimLockstep, SetTaskRefusesInvalidTasks) {
+  // All calls while the sim waits on a held transition, paused so that they may take
+  // longer than the action timeout: a task set before the hold could be used up by an
+  // episode's last step, and the next episode would draw its own.
+  const size_t i = policy().hold(g_action_timeout);
+  ASSERT_NE(i, kNone);
+  std_srvs::SetBool pause;
+  pause.request.data = true;
+  ASSERT_TRUE(policy().pause().call(pause));
   // An empty name keeps the environment's family.
   cemrl_ros::SetTask::Response res = setTask("", {1.75});
   EXPECT_TRUE(res.success) << res.message;
@@ -409,9 +417,9 @@ TEST_F(SimLockstep, SetTaskRefusesInvalidTasks) {
     EXPECT_FALSE(res.success) << name << " [" << params.size() << " params] was accepted";
     EXPECT_FALSE(res.message.empty()) << name << ": refusal without a reason";
   }
+  pause.request.data = false;
+  ASSERT_TRUE(policy().pause().call(pause));
   // None of them replaced the valid task.
-  const size_t i = policy().hold(g_action_timeout);
-  ASSERT_NE(i, kNone);
   const Received next = stepHeld(i, kCruise);
   ASSERT_TRUE(next.msg);
   EXPECT_EQ(next.msg->task.name, "goal_velocity");
@@ -499,17 +507,14 @@ TEST_F(SimLockstep, PauseStopsAndResumesTransitions) {
   ASSERT_TRUE(policy().pause().call(srv));
   EXPECT_TRUE(srv.response.success);
   EXPECT_EQ(srv.response.message, "paused");
-  const ros::WallTime paused_at = ros::WallTime::now();
   const size_t paused_size = policy().size();
 
-  // Longer than the action timeout, so that not even timeout steps happen. Only
-  // transitions already in flight when the call returned may still come in.
-  const double quiet = 2 * g_action_timeout;
+  // Three action timeouts, so that a sim that kept stepping on timeouts would publish
+  // at least two more. Only the one transition already in flight when the call
+  // returned may still come in, however late a loaded machine delivers it.
+  const double quiet = 3 * g_action_timeout;
   EXPECT_FALSE(policy().waitUntil(
-      [&](const std::vector<Received>& log) {
-        return log.size() > paused_size + 3 ||
-               (log.size() > paused_size && log.back().at - paused_at > ros::WallDuration(0.2));
-      },
+      [&](const std::vector<Received>& log) { return log.size() > paused_size + 1; },
       0.2 + quiet))
       << "transitions while paused: " << policy().size() - paused_size;
 
