@@ -509,12 +509,13 @@ TEST_F(SimLockstep, PauseStopsAndResumesTransitions) {
   EXPECT_EQ(srv.response.message, "paused");
   const size_t paused_size = policy().size();
 
-  // Three action timeouts, so that a sim that kept stepping on timeouts would publish
-  // at least two more. Only the one transition already in flight when the call
-  // returned may still come in, however late a loaded machine delivers it.
+  // Longer than the action timeout, so that not even timeout steps happen. Only what
+  // was in flight when the call returned may still come in, however late a loaded
+  // machine delivers it: one transition, or an episode's last one and the reset marker
+  // the sim publishes right after it.
   const double quiet = 3 * g_action_timeout;
   EXPECT_FALSE(policy().waitUntil(
-      [&](const std::vector<Received>& log) { return log.size() > paused_size + 1; },
+      [&](const std::vector<Received>& log) { return log.size() > paused_size + 2; },
       0.2 + quiet))
       << "transitions while paused: " << policy().size() - paused_size;
 
