@@ -43,7 +43,7 @@ if [ "$ci" = 1 ]; then
   # AVX-512 product kernel and the two-thread pair.
   # Left to the full mode: the slow learning tests, the kill tests (fork-heavy), each
   # robot's model tests and the one-function nn tests covered by these.
-  ci_unit=${CEMRL_ASAN_CI_UNIT:-nn_test_gemm nn_test_task_pair nn_test_linear nn_test_mlp
+  ci_unit=${CEMRL_ASAN_CI_UNIT:-nn_test_gemm nn_test_sgemm_avx512_kernel nn_test_task_pair nn_test_linear nn_test_mlp
     nn_test_adam nn_test_tanh_gaussian nn_test_gaussian_kl model_test_gmm_encoder
     model_test_sac model_test_elbo data_test_replay_buffer data_test_normalizer
     io_test_checkpoint io_test_crc32 env_test_environment env_test_task_trigger
