@@ -2,7 +2,7 @@
 
 #include <string>
 
-#include <Eigen/Core>
+#include "cemrl/eigen_core.h"
 
 #include "cemrl/model/task_inference.h"
 #include "cemrl_ros/TaskBelief.h"

@@ -2,7 +2,7 @@
 
 #include <string>
 
-#include <Eigen/Core>
+#include "cemrl/eigen_core.h"
 
 #include "cemrl/env/task.h"
 #include "cemrl/env/transition.h"

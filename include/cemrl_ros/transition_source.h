@@ -3,7 +3,7 @@
 #include <cstdint>
 #include <string>
 
-#include <Eigen/Core>
+#include "cemrl/eigen_core.h"
 
 #include "cemrl_ros/Transition.h"
 

@@ -2,7 +2,7 @@
 
 #include <vector>
 
-#include <Eigen/Core>
+#include "cemrl/eigen_core.h"
 
 namespace cemrl {
 

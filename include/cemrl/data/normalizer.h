@@ -1,6 +1,6 @@
 #pragma once
 
-#include <Eigen/Core>
+#include "cemrl/eigen_core.h"
 
 #include "cemrl/data/replay_buffer.h"
 

@@ -5,7 +5,7 @@
 #include <unordered_map>
 #include <vector>
 
-#include <Eigen/Core>
+#include "cemrl/eigen_core.h"
 
 namespace cemrl {
 

@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
+#include "cemrl/eigen_core.h"
 
 #include "cemrl/env/mujoco_sim.h"
 

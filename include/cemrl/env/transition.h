@@ -2,7 +2,7 @@
 
 #include <cstdint>
 
-#include <Eigen/Core>
+#include "cemrl/eigen_core.h"
 
 #include "cemrl/env/task.h"
 

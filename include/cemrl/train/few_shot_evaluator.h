@@ -4,7 +4,7 @@
 #include <functional>
 #include <vector>
 
-#include <Eigen/Core>
+#include "cemrl/eigen_core.h"
 
 #include "cemrl/env/transition.h"
 #include "cemrl/model/cemrl_model.h"

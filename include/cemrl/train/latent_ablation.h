@@ -4,7 +4,7 @@
 #include <random>
 #include <string>
 
-#include <Eigen/Core>
+#include "cemrl/eigen_core.h"
 #include <yaml-cpp/yaml.h>
 
 namespace cemrl {

@@ -6,7 +6,7 @@
 #include <unordered_map>
 #include <vector>
 
-#include <Eigen/Core>
+#include "cemrl/eigen_core.h"
 
 #include "cemrl/data/replay_buffer.h"
 
