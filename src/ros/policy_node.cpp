@@ -145,6 +145,12 @@ void PolicyNode::install(std::unique_ptr<cemrl::CemrlModel> model, const std::st
     ablation = config.ablation;
     ablation.seed = ablation_param_.seed;
   }
+  if (ablation.oracle_z) {
+    throw std::invalid_argument(
+        "trained with ablation.oracle_z (the true task as z), a diagnostic the graph "
+        "cannot run: the policy node has no true task; set ~ablation to none to act on "
+        "the belief");
+  }
 
   std::unique_ptr<cemrl::CemrlModel> old;
   {

@@ -22,7 +22,8 @@ class ReplayBuffer {
 
   // Appends one transition (never a reset marker). `episode` must identify the episode
   // uniquely across all sources feeding this buffer; `step` is the transition's step in
-  // it (1, 2, ...). `task_param` is ground truth for evaluation only (never training).
+  // it (1, 2, ...). `task_param` is ground truth for evaluation and for the oracle z
+  // ablation only, never for CEMRL's own training.
   // `base_task`: the index of the transition's base task (cheetah-mixed-tasks), read only
   // by class supervision (reconstruction.class_supervision); -1 unknown.
   // Throws std::invalid_argument on wrong sizes, non-finite values or a base task

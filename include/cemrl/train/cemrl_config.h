@@ -48,6 +48,9 @@ struct TrainLoopConfig {
   // transition, what the policy acts on there. "same" learned about twice as fast on all
   // three cheetah tasks (docs/results.md).
   bool same_next_z = true;
+  // Transitions per SAC target (train.n_step): 1 the released one-step target, n > 1
+  // n-step returns within the episode (sac_batch_builder.h).
+  int n_step = 1;
 };
 
 // Evaluation: deterministic policy, zero context at start, online z every tick.

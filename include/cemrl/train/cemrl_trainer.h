@@ -15,6 +15,7 @@
 #include "cemrl/train/pearl_context.h"
 #include "cemrl/train/reconstruction_trainer.h"
 #include "cemrl/train/relabeler.h"
+#include "cemrl/train/sac_batch_builder.h"
 
 namespace cemrl {
 
@@ -103,6 +104,7 @@ class CemrlTrainer {
   // by it (re-indexed before each use).
   std::unordered_map<uint64_t, int> episode_task_;
   PearlContext pearl_context_;
+  SacBatchBuilder batch_builder_;
   SacBatch<float> batch_;
   std::vector<int> slots_;
 };

@@ -151,6 +151,8 @@ CemrlConfig CemrlConfig::fromYaml(const YAML::Node& root) {
   require(next_z == "next" || next_z == "same",
           "train.next_z must be next or same, got '" + next_z + "'");
   t.same_next_z = next_z == "same";
+  t.n_step = tr.get("n_step", t.n_step);
+  require(t.n_step >= 1 && t.n_step <= 100, "train.n_step must be in [1, 100]");
   tr.finish();
   require(t.threads == 1 || t.threads == 2, "train.threads must be 1 or 2");
   require(t.epochs >= 0 && t.buffer_capacity >= 1 && t.buffer_capacity <= kMaxBufferCapacity &&
@@ -180,6 +182,11 @@ CemrlConfig CemrlConfig::fromYaml(const YAML::Node& root) {
           "eval.few_shot_episodes must be in [1, " + std::to_string(kMaxContext) + "]");
   c.ablation = LatentAblationConfig::fromYaml(top.child("ablation"));
   top.finish();
+  // The oracle's z is one number, the task's first parameter: across base tasks the same
+  // number would name different tasks.
+  require(!c.ablation.oracle_z || c.env.tasks.baseTasks().size() == 1,
+          "ablation.oracle_z needs a single base task (env.tasks), got " +
+              std::to_string(c.env.tasks.baseTasks().size()));
 
   if (t.context_mode == ContextMode::Pearl) {
     // PEARL's posterior is a single Gaussian: with K > 1 the mixture's class fusion

@@ -49,7 +49,8 @@ CemrlTrainer::CemrlTrainer(const CemrlConfig& config, std::string out_dir)
       out_dir_(std::move(out_dir)),
       model_(std::make_unique<CemrlModel>(config)),
       rng_(config.train.seed),
-      ablation_(runAblation(config)) {
+      ablation_(runAblation(config)),
+      batch_builder_({config.train.n_step, config.sac.gamma, config.train.same_next_z}) {
   env_ = std::make_unique<Environment>(config.env);
   buffer_ = std::make_unique<ReplayBuffer>(config.train.buffer_capacity, env_->observationDim(),
                                            env_->actionDim(), config.encoder.latent_dim);
@@ -118,6 +119,7 @@ double CemrlTrainer::collect(int episodes, int steps) {
                           env_->actionDim());
   const int O = env_->observationDim(), D = config_.encoder.latent_dim;
   Eigen::MatrixXf obs_z(O + D, 1);
+  Eigen::RowVectorXf task(1);
   Eigen::VectorXd action(env_->actionDim());
   double total = 0;
   for (int e = 0; e < episodes; ++e) {
@@ -129,7 +131,8 @@ double CemrlTrainer::collect(int episodes, int steps) {
     for (int k = 0; k < steps && !env_->episodeOver(); ++k) {
       obs_z.topRows(O) = t->next_state.cast<float>();
       obs_z.bottomRows(D) = inference.infer().z;
-      ablation_.apply(obs_z.bottomRows(D));
+      task[0] = static_cast<float>(env_->currentTask().params[0]);
+      ablation_.apply(obs_z.bottomRows(D), task);
       action = model_->sac().act(obs_z, false, rng_).cast<double>();
       t = &env_->step(action);
       episode_return += t->reward;
@@ -152,23 +155,10 @@ SacLosses CemrlTrainer::trainSac(int steps) {
   const int B = config_.train.sac_batch_size;
   for (int i = 0; i < steps; ++i) {
     buffer_->sample(B, rng_, slots_);
-    for (int b = 0; b < B; ++b) {
-      const int s = slots_[b];
-      batch_.obs.col(b) = buffer_->states().col(s);
-      batch_.z.col(b) = buffer_->latents().col(s);
-      batch_.action.col(b) = buffer_->actions().col(s);
-      batch_.reward(0, b) = buffer_->rewards()[s];
-      batch_.next_obs.col(b) = buffer_->nextStates().col(s);
-      // The next state's z: by default the stored z of the next transition, what the
-      // policy would act on there (its own z at the episode's last stored step); with
-      // train.next_z: same the transition's own.
-      batch_.next_z.col(b) = buffer_->latents().col(
-          config_.train.same_next_z ? s : buffer_->nextSlot(s));
-      batch_.not_done(0, b) = buffer_->done(s) ? 0.0f : 1.0f;
-    }
+    batch_builder_.fill(*buffer_, slots_, batch_);
     // The policy and critics learn on the z they will act on.
-    ablation_.apply(batch_.z);
-    ablation_.apply(batch_.next_z);
+    ablation_.apply(batch_.z, batch_builder_.task());
+    ablation_.apply(batch_.next_z, batch_builder_.nextTask());
     last = model_->sac().update(batch_, rng_);
   }
   return last;

@@ -34,6 +34,7 @@ EvalStats Evaluator::run(int episodes, const TriggerConfig& trigger, uint64_t se
   std::mt19937_64 unused_rng(0);  // deterministic acting draws nothing
   const bool velocity = ec.tasks.includes(TaskFamily::GoalVelocity);
   Eigen::VectorXf policy_z(D);
+  Eigen::RowVectorXf task(1);
 
   EvalStats stats;
   const std::vector<TaskFamily> families = ec.tasks.baseTasks();
@@ -64,7 +65,8 @@ EvalStats Evaluator::run(int episodes, const TriggerConfig& trigger, uint64_t se
     while (!env.episodeOver()) {
       const Belief& belief = inference.infer();
       policy_z = belief.z;
-      ablation_.apply(policy_z);
+      task[0] = static_cast<float>(env.currentTask().params[0]);
+      ablation_.apply(policy_z, task);
       obs_z.topRows(O) = t->next_state.cast<float>();
       obs_z.bottomRows(D) = policy_z;
       action = model_.sac().act(obs_z, true, unused_rng).cast<double>();

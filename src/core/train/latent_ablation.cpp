@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <string>
 #include <stdexcept>
 
 #include "cemrl/io/config_reader.h"
@@ -10,6 +11,7 @@ namespace cemrl {
 
 std::string LatentAblationConfig::describe() const {
   if (constant_z) return "constant z = 0";
+  if (oracle_z) return "oracle z = true task";
   if (z_noise_std > 0.0) {
     std::ostringstream out;
     out << "z noise N(0, " << z_noise_std << "^2)";
@@ -23,6 +25,7 @@ LatentAblationConfig LatentAblationConfig::fromYaml(const YAML::Node& node) {
   ConfigReader r(node, "ablation");
   c.z_noise_std = r.get("z_noise_std", c.z_noise_std);
   c.constant_z = r.get("constant_z", c.constant_z);
+  c.oracle_z = r.get("oracle_z", c.oracle_z);
   c.seed = r.get("seed", c.seed);
   r.finish();
   c.validate();
@@ -33,16 +36,35 @@ void LatentAblationConfig::validate() const {
   if (!std::isfinite(z_noise_std) || z_noise_std < 0.0) {
     throw std::invalid_argument("config ablation.z_noise_std must be finite and >= 0");
   }
-  if (constant_z && z_noise_std > 0.0) {
+  if (int(constant_z) + int(oracle_z) + int(z_noise_std > 0.0) > 1) {
     throw std::invalid_argument(
-        "config ablation: constant_z and z_noise_std > 0 exclude each other (pick one)");
+        "config ablation: constant_z, oracle_z and z_noise_std > 0 exclude each other "
+        "(pick one)");
   }
 }
 
 LatentAblation::LatentAblation(const LatentAblationConfig& config)
     : config_((config.validate(), config)), rng_(config.seed) {}
 
+void LatentAblation::apply(Eigen::Ref<Eigen::MatrixXf> z,
+                           const Eigen::Ref<const Eigen::RowVectorXf>& task_params) {
+  if (!config_.oracle_z) {
+    apply(z);
+    return;
+  }
+  if (task_params.size() != z.cols() || z.rows() < 1) {
+    throw std::invalid_argument("oracle z: " + std::to_string(task_params.size()) +
+                                " task parameters for " + std::to_string(z.cols()) +
+                                " codes of dimension " + std::to_string(z.rows()));
+  }
+  z.setZero();
+  z.row(0) = task_params;
+}
+
 void LatentAblation::apply(Eigen::Ref<Eigen::MatrixXf> z) {
+  if (config_.oracle_z) {
+    throw std::logic_error("oracle z ablation applied without the true task parameters");
+  }
   if (config_.constant_z) {
     z.setZero();
     return;

@@ -1,5 +1,6 @@
 // The z ablations of the paper (section 7.2): noise N(0, 5^2) on the encoder's z, or a
-// constant z = 0, as config switches that reach the policy in training and evaluation.
+// constant z = 0, and the true task as z (the oracle bound), as config switches that
+// reach the policy in training and evaluation.
 #include <cmath>
 #include <filesystem>
 
@@ -45,6 +46,34 @@ TEST(LatentAblation, ConstantReplacesEveryCodeByZeroAndDrawsNothing) {
   ablation.apply(z);
   EXPECT_TRUE(z.isZero(0.0f)) << z;
   EXPECT_EQ(ablation.rngState(), before);
+}
+
+LatentAblationConfig oracle() {
+  LatentAblationConfig c;
+  c.oracle_z = true;
+  return c;
+}
+
+TEST(LatentAblation, OracleWritesTheTrueTaskIntoTheFirstDimension) {
+  LatentAblation ablation(oracle());
+  EXPECT_TRUE(ablation.active());
+  const std::string before = ablation.rngState();
+  Eigen::MatrixXf z = codes(3, 4);
+  Eigen::RowVectorXf task(4);
+  task << 0.5f, -1.0f, 2.75f, 0.0f;
+  ablation.apply(z, task);
+  EXPECT_EQ(Eigen::RowVectorXf(z.row(0)), task);
+  EXPECT_TRUE(z.bottomRows(2).isZero(0.0f)) << z;
+  EXPECT_EQ(ablation.rngState(), before);
+  // Without the true task there is nothing to write: an error, not a silent no-op.
+  EXPECT_THROW(ablation.apply(z), std::logic_error);
+  Eigen::MatrixXf wrong = codes(1, 3);
+  EXPECT_THROW(ablation.apply(wrong, task), std::invalid_argument);
+  // The other ablations ignore the true task.
+  LatentAblation zero(constant());
+  Eigen::MatrixXf c = codes(1, 4);
+  zero.apply(c, task);
+  EXPECT_TRUE(c.isZero(0.0f));
 }
 
 TEST(LatentAblation, NoneLeavesCodesAlone) {
@@ -104,6 +133,21 @@ TEST(LatentAblation, ConfigSwitches) {
   EXPECT_THROW(tinyWith("ablation: {z_noise_std: -1}\n"), std::invalid_argument);
   EXPECT_THROW(tinyWith("ablation: {z_noise_st: 5}\n"), std::invalid_argument);
   EXPECT_THROW(tinyWith("ablation: {constant_z: maybe}\n"), std::invalid_argument);
+  const CemrlConfig truth = tinyWith("ablation: {oracle_z: true}\n");
+  EXPECT_TRUE(truth.ablation.oracle_z);
+  EXPECT_EQ(truth.ablation.describe(), "oracle z = true task");
+  EXPECT_THROW(tinyWith("ablation: {oracle_z: true, constant_z: true}\n"), std::invalid_argument);
+  EXPECT_THROW(tinyWith("ablation: {oracle_z: true, z_noise_std: 5}\n"), std::invalid_argument);
+  // One number cannot name tasks across base tasks.
+  std::string mixed = kTinyConfig;
+  mixed.replace(mixed.find("env:\n"), 5, "env:\n  tasks: {base_tasks: [goal_velocity, rollover]}\n");
+  EXPECT_EQ(CemrlConfig::fromText(mixed).env.tasks.baseTasks().size(), 2u);
+  try {
+    CemrlConfig::fromText(mixed + "ablation: {oracle_z: true}\n");
+    ADD_FAILURE() << "oracle z over two base tasks was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("oracle_z"), std::string::npos) << e.what();
+  }
 }
 
 std::string freshDir(const std::string& name) {
@@ -113,19 +157,23 @@ std::string freshDir(const std::string& name) {
 }
 
 struct Seen {
-  std::vector<float> belief_z, policy_z;
+  std::vector<float> belief_z, policy_z, goal;
+  int changes = 0;
   double mean_return = 0;
 };
 
 Seen evaluate(const CemrlConfig& config, CemrlModel& model,
-              const std::optional<LatentAblationConfig>& ablation) {
+              const std::optional<LatentAblationConfig>& ablation, bool switching = true) {
   Evaluator evaluator(config, model);
   if (ablation) evaluator.setAblation(*ablation);
   Seen seen;
-  seen.mean_return = evaluator.run(2, true, 77, [&](const EvalTick& tick) {
-                                     seen.belief_z.push_back(tick.belief->z[0]);
-                                     seen.policy_z.push_back((*tick.policy_z)[0]);
-                                   }).mean_return;
+  const EvalStats stats = evaluator.run(2, switching, 77, [&](const EvalTick& tick) {
+    seen.belief_z.push_back(tick.belief->z[0]);
+    seen.policy_z.push_back((*tick.policy_z)[0]);
+    seen.goal.push_back(static_cast<float>(tick.transition->task.params[0]));
+  });
+  seen.mean_return = stats.mean_return;
+  seen.changes = stats.changes;
   return seen;
 }
 
@@ -156,6 +204,19 @@ TEST(LatentAblation, EvaluationFeedsTheAblatedCodeToThePolicy) {
   }
   EXPECT_GT(std::sqrt(sq / noisy.policy_z.size()), 2.5) << "noise of std 5 on top of z";
 
+  // The oracle acts on the goal of the step it acts in; with changes inside episodes it
+  // learns of one on the step it takes effect, so it lags by at most that tick.
+  const Seen fixed = evaluate(config, model, oracle(), false);
+  EXPECT_EQ(fixed.policy_z, fixed.goal);
+  CemrlConfig often = config;  // changes every 5-8 ticks of the 30-tick episodes
+  often.eval.switching = TriggerConfig{TriggerMode::Time, 5, 8, 10.0, 5.0};
+  const Seen truth = evaluate(often, model, oracle());
+  ASSERT_GT(truth.changes, 2);
+  int lagging = 0;
+  for (size_t i = 0; i < truth.goal.size(); ++i) lagging += truth.policy_z[i] != truth.goal[i];
+  EXPECT_LE(lagging, truth.changes);
+  EXPECT_LT(lagging, static_cast<int>(truth.goal.size()) / 4);
+
   // The config's ablation is the evaluator's default.
   CemrlConfig ablated = config;
   ablated.ablation = constant();
@@ -178,16 +239,17 @@ TEST(LatentAblation, TrainingIsDeterministicAndDiffersFromTheEncodersZ) {
   const CemrlConfig plain = CemrlConfig::fromText(kTinyConfig);
   const CemrlConfig noisy = tinyWith("ablation: {z_noise_std: 5.0, seed: 1}\n");
   const CemrlConfig zero = tinyWith("ablation: {constant_z: true}\n");
+  const CemrlConfig truth = tinyWith("ablation: {oracle_z: true}\n");
   CemrlTrainer p(plain, freshDir("plain")), n1(noisy, freshDir("n1")), n2(noisy, freshDir("n2")),
-      z(zero, freshDir("zero"));
-  p.run();
-  n1.run();
-  n2.run();
-  z.run();
+      z(zero, freshDir("zero")), o1(truth, freshDir("o1")), o2(truth, freshDir("o2"));
+  for (CemrlTrainer* t : {&p, &n1, &n2, &z, &o1, &o2}) t->run();
   EXPECT_EQ(weights(n1.model()), weights(n2.model()));
+  EXPECT_EQ(weights(o1.model()), weights(o2.model()));
   EXPECT_NE(weights(n1.model()), weights(p.model()));
   EXPECT_NE(weights(z.model()), weights(p.model()));
   EXPECT_NE(weights(z.model()), weights(n1.model()));
+  EXPECT_NE(weights(o1.model()), weights(p.model()));
+  EXPECT_NE(weights(o1.model()), weights(z.model()));
   // The encoder's z is still stored: the ablation changes the policy's input only.
   EXPECT_GT(z.model().env_steps, 0u);
 }
