@@ -31,7 +31,7 @@ class SacBatchBuilder {
   explicit SacBatchBuilder(const SacBatchConfig& config);
 
   // One column per slot; batch must be sized for slots.size() samples. The true task
-  // parameter of each sample and of its target's state land in task() and next_task()
+  // parameter of each sample and of its target's state land in task() and nextTask()
   // (the oracle ablation reads them).
   void fill(const ReplayBuffer& buffer, const std::vector<int>& slots, SacBatch<float>& batch);
 

@@ -2,8 +2,8 @@
 
 #include <cmath>
 #include <sstream>
-#include <string>
 #include <stdexcept>
+#include <string>
 
 #include "cemrl/io/config_reader.h"
 
