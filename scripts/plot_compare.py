@@ -16,7 +16,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from plot_training import REFERENCE, column, plot_reference, read  # noqa: E402
+from plot_training import REFERENCE, column, finite, plot_reference, read  # noqa: E402
 
 
 def main():
@@ -38,11 +38,11 @@ def main():
     for path, label in zip(args.csv, labels):
         rows = [r for r in read(path) if float(r["env_steps"]) <= args.max_steps]
         steps = [s / 1e3 for s in column(rows, "env_steps")]
-        line, = ax.plot(steps, column(rows, "eval_return_fixed"), "o-", ms=3,
+        line, = ax.plot(*finite(steps, column(rows, "eval_return_fixed")), "o-", ms=3,
                         label=f"{label}: zero-shot, task fixed")
         few = column(rows, "eval_return_few_shot")
         if not all(math.isnan(v) for v in few):
-            ax.plot(steps, few, "--", color=line.get_color(),
+            ax.plot(*finite(steps, few), "--", color=line.get_color(),
                     label=f"{label}: few-shot (PEARL protocol)")
     if args.reference:
         plot_reference(ax, args.reference, unit=1e3, max_steps=args.max_steps,

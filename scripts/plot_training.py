@@ -43,6 +43,13 @@ def column(rows, name):
     return out
 
 
+def finite(xs, ys):
+    """The (x, y) pairs whose y is a number: runs with eval.every > 1 log NaN in the
+    epochs between evaluations, and a line through NaN draws nothing."""
+    pairs = [(x, y) for x, y in zip(xs, ys) if not math.isnan(y)]
+    return [x for x, _ in pairs], [y for _, y in pairs]
+
+
 def plot_reference(ax, name, unit=1e6, max_steps=math.inf,
                    label="released CEMRL (no switches)"):
     """The released CEMRL returns of environment `name` as stars, steps divided by unit."""
@@ -64,8 +71,10 @@ def main():
 
     fig, axes = plt.subplots(2, 2, figsize=(11, 7.5))
     ax = axes[0][0]
-    ax.plot(steps, column(rows, "eval_return_switch"), "o-", ms=3, label="eval, task switches")
-    ax.plot(steps, column(rows, "eval_return_fixed"), "s-", ms=3, label="eval, task fixed")
+    ax.plot(*finite(steps, column(rows, "eval_return_switch")), "o-", ms=3,
+            label="eval, task switches")
+    ax.plot(*finite(steps, column(rows, "eval_return_fixed")), "s-", ms=3,
+            label="eval, task fixed")
     ax.plot(steps, column(rows, "collect_return"), ":", label="collection (stochastic)")
     if args.reference:
         plot_reference(ax, args.reference)
@@ -83,12 +92,13 @@ def main():
                 va="center", transform=ax.transAxes)
         ax.set_axis_off()
     else:
-        ax.plot(steps, vel_switch, "o-", ms=3, label="|v - v_goal|, switches")
-        ax.plot(steps, column(rows, "eval_velocity_error_fixed"), "s-", ms=3,
+        ax.plot(*finite(steps, vel_switch), "o-", ms=3, label="|v - v_goal|, switches")
+        ax.plot(*finite(steps, column(rows, "eval_velocity_error_fixed")), "s-", ms=3,
                 label="|v - v_goal|, fixed")
         ax.set_ylabel("m/s after settling")
         ax2 = ax.twinx()
-        ax2.plot(steps, column(rows, "eval_settle_ticks_switch"), "r--", label="ticks to 0.3 m/s")
+        ax2.plot(*finite(steps, column(rows, "eval_settle_ticks_switch")), "r--",
+                 label="ticks to 0.3 m/s")
         ax2.set_ylabel("ticks", color="r")
         ax.set_xlabel("environment steps (M)")
         ax.legend(fontsize=8, loc="upper right")
