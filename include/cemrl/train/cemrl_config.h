@@ -51,6 +51,10 @@ struct TrainLoopConfig {
   // Transitions per SAC target (train.n_step): 1 the released one-step target, n > 1
   // n-step returns within the episode (sac_batch_builder.h).
   int n_step = 1;
+  // SAC's targets on rewards less the replay buffer's mean reward (train.reward_centering;
+  // sac_batch_builder.h). Only for envs without terminal states, where a constant shift
+  // leaves the optimal policy as it is; the trainer refuses it otherwise.
+  bool reward_centering = false;
 };
 
 // Evaluation: deterministic policy, zero context at start, online z every tick.

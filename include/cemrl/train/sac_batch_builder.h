@@ -19,6 +19,13 @@ namespace cemrl {
 // earlier only through 100 chained one-step targets, each behind a slow target network;
 // n steps per target carry it n times as far per update. The returns are those of the
 // actions the buffer holds (older policies'), a bias the one-step target does not have.
+//
+// Reward offset (train.reward_centering, not in the released code): every reward r of
+// the sum becomes r - offset, with offset the buffer's mean reward. With no terminal
+// states a constant shift moves every Q by offset / (1 - gamma) and leaves the policy's
+// optimum alone, but the critics no longer have to grow that constant through a
+// hundred chained targets, each behind the slow target network (Naik et al. 2024,
+// "Reward centering").
 struct SacBatchConfig {
   int n_step = 1;          // 1: the released one-step target
   double gamma = 0.99;     // SAC's discount (sac.gamma)
@@ -35,11 +42,16 @@ class SacBatchBuilder {
   // (the oracle ablation reads them).
   void fill(const ReplayBuffer& buffer, const std::vector<int>& slots, SacBatch<float>& batch);
 
+  // Subtracted from every reward from the next fill() on; 0 (the default) adds nothing.
+  void setRewardOffset(float offset) { reward_offset_ = offset; }
+  float rewardOffset() const { return reward_offset_; }
+
   const Eigen::RowVectorXf& task() const { return task_; }
   const Eigen::RowVectorXf& nextTask() const { return next_task_; }
 
  private:
   SacBatchConfig config_;
+  float reward_offset_ = 0.0f;
   Eigen::RowVectorXf task_, next_task_;
 };
 

@@ -153,6 +153,7 @@ CemrlConfig CemrlConfig::fromYaml(const YAML::Node& root) {
   t.same_next_z = next_z == "same";
   t.n_step = tr.get("n_step", t.n_step);
   require(t.n_step >= 1 && t.n_step <= 100, "train.n_step must be in [1, 100]");
+  t.reward_centering = tr.get("reward_centering", t.reward_centering);
   tr.finish();
   require(t.threads == 1 || t.threads == 2, "train.threads must be 1 or 2");
   require(t.epochs >= 0 && t.buffer_capacity >= 1 && t.buffer_capacity <= kMaxBufferCapacity &&

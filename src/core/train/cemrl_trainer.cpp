@@ -7,6 +7,8 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <stdexcept>
+#include <string>
 
 #include "cemrl/io/checkpoint.h"
 #include "cemrl/model/task_inference.h"
@@ -52,6 +54,15 @@ CemrlTrainer::CemrlTrainer(const CemrlConfig& config, std::string out_dir)
       ablation_(runAblation(config)),
       batch_builder_({config.train.n_step, config.sac.gamma, config.train.same_next_z}) {
   env_ = std::make_unique<Environment>(config.env);
+  if (config.train.reward_centering && env_->robot().hasHealthCheck() &&
+      config.env.terminate_when_unhealthy) {
+    // With terminal states a constant shift changes what is optimal: a negative mean
+    // would pay the robot to fall early.
+    throw std::invalid_argument(
+        "train.reward_centering: " + config.env.robot +
+        " ends episodes in terminal states (env.terminate_when_unhealthy), where shifting "
+        "rewards changes the optimal policy; set it false or turn reward_centering off");
+  }
   buffer_ = std::make_unique<ReplayBuffer>(config.train.buffer_capacity, env_->observationDim(),
                                            env_->actionDim(), config.encoder.latent_dim);
   reconstruction_ = std::make_unique<ReconstructionTrainer>(
@@ -153,6 +164,11 @@ double CemrlTrainer::collect(int episodes, int steps) {
 SacLosses CemrlTrainer::trainSac(int steps) {
   SacLosses last;
   const int B = config_.train.sac_batch_size;
+  if (config_.train.reward_centering && buffer_->size() > 0) {
+    // From the buffer alone, so that a resumed run finds the same offset.
+    batch_builder_.setRewardOffset(static_cast<float>(
+        buffer_->rewards().head(buffer_->size()).cast<double>().mean()));
+  }
   for (int i = 0; i < steps; ++i) {
     buffer_->sample(B, rng_, slots_);
     batch_builder_.fill(*buffer_, slots_, batch_);

@@ -31,12 +31,12 @@ void SacBatchBuilder::fill(const ReplayBuffer& buffer, const std::vector<int>& s
     batch.action.col(b) = buffer.actions().col(s);
     // Walk on to the transition whose next state the target bootstraps from.
     int last = s;
-    float reward = buffer.rewards()[s], discount = 1.0f;
+    float reward = buffer.rewards()[s] - reward_offset_, discount = 1.0f;
     for (int k = 1; k < config_.n_step && !buffer.done(last); ++k) {
       const int j = buffer.nextSlot(last);
       if (j == last) break;  // the episode's last stored transition
       discount *= gamma;
-      reward += discount * buffer.rewards()[j];
+      reward += discount * (buffer.rewards()[j] - reward_offset_);
       last = j;
     }
     batch.reward(0, b) = reward;

@@ -2,6 +2,7 @@
 // n-step returns that stop at episode ends and terminals.
 #include <cmath>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -93,6 +94,24 @@ TEST(SacBatchBuilder, NStepSumsDiscountedRewardsAndStopsAtEpisodeEnds) {
   EXPECT_FLOAT_EQ(builder.nextTask()[1], 0.5f);
 }
 
+TEST(SacBatchBuilder, RewardOffsetShiftsEveryRewardOfTheSum) {
+  const ReplayBuffer b = buffer();
+  const double g = 0.9;
+  SacBatchBuilder builder({3, g, true});
+  EXPECT_FLOAT_EQ(builder.rewardOffset(), 0.0f) << "off by default";
+  builder.setRewardOffset(2.0f);
+  SacBatch<float> batch = sized(2);
+  builder.fill(b, {slotOf(1, 1), slotOf(2, 2)}, batch);
+  EXPECT_FLOAT_EQ(batch.reward(0, 0), static_cast<float>((1 - 2) + g * (2 - 2) + g * g * (3 - 2)));
+  EXPECT_FLOAT_EQ(batch.reward(0, 1), static_cast<float>((20 - 2) + g * (30 - 2)));
+  EXPECT_FLOAT_EQ(batch.not_done(0, 0), static_cast<float>(g * g)) << "bootstrap unchanged";
+  SacBatchBuilder one({1, g, true});
+  one.setRewardOffset(-0.5f);
+  one.fill(b, {slotOf(1, 4), slotOf(2, 3)}, batch);
+  EXPECT_FLOAT_EQ(batch.reward(0, 0), 4.5f);
+  EXPECT_FLOAT_EQ(batch.reward(0, 1), 30.5f);
+}
+
 TEST(SacBatchBuilder, NStepFollowsInterleavedEpisodes) {
   // Two robots feeding one buffer: their transitions alternate.
   ReplayBuffer b(16, kObs, kAct, kLatent);
@@ -149,6 +168,46 @@ TEST(SacBatchBuilder, TheTrainerLearnsOnNStepTargets) {
                            b = train(three, "b");
   EXPECT_EQ(a, b) << "same seed, same weights";
   EXPECT_NE(a, one) << "the targets reach SAC";
+}
+
+std::string withTrain(const std::string& text, const std::string& keys) {
+  std::string out = text;
+  out.replace(out.find("train: {"), 8, "train: {" + keys + ", ");
+  return out;
+}
+
+TEST(SacBatchBuilder, TheTrainerCentresRewardsOnTheBuffersMean) {
+  EXPECT_FALSE(CemrlConfig::fromText(kTinyConfig).train.reward_centering);
+  const std::string centred = withTrain(kTinyConfig, "reward_centering: true");
+  auto train = [](const std::string& text, const std::string& name) {
+    const std::string dir = testing::TempDir() + "cemrl_centring_" + name;
+    std::filesystem::remove_all(dir);
+    CemrlTrainer trainer(CemrlConfig::fromText(text), dir);
+    trainer.run();
+    return sacWeights(trainer);
+  };
+  const std::vector<float> plain = train(kTinyConfig, "plain"), a = train(centred, "a"),
+                           b = train(centred, "b");
+  EXPECT_EQ(a, b) << "same seed, same weights";
+  EXPECT_NE(a, plain) << "the offset reaches SAC's targets";
+}
+
+TEST(SacBatchBuilder, RewardCentringIsRefusedWhereEpisodesEndInTerminals) {
+  std::string hopper = withTrain(kTinyConfig, "reward_centering: true");
+  hopper.replace(hopper.find("env:\n"), 5, "env:\n  robot: hopper\n");
+  const std::string dir = testing::TempDir() + "cemrl_centring_hopper";
+  try {
+    CemrlTrainer trainer(CemrlConfig::fromText(hopper), dir);
+    ADD_FAILURE() << "a hopper that can fall was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("terminate_when_unhealthy"), std::string::npos)
+        << e.what();
+  }
+  // Without terminal states the shift is harmless again.
+  std::string no_falls = hopper;
+  no_falls.replace(no_falls.find("robot: hopper\n"), 14,
+                   "robot: hopper\n  terminate_when_unhealthy: false\n");
+  EXPECT_NO_THROW(CemrlTrainer(CemrlConfig::fromText(no_falls), dir + "_no_falls"));
 }
 
 }  // namespace
