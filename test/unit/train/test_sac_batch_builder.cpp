@@ -154,40 +154,36 @@ std::vector<float> sacWeights(CemrlTrainer& trainer) {
   return out;
 }
 
-TEST(SacBatchBuilder, TheTrainerLearnsOnNStepTargets) {
-  std::string three = kTinyConfig;
-  three.replace(three.find("train: {"), 8, "train: {n_step: 3, ");
-  auto train = [](const std::string& text, const std::string& name) {
-    const std::string dir = testing::TempDir() + "cemrl_nstep_" + name;
-    std::filesystem::remove_all(dir);
-    CemrlTrainer trainer(CemrlConfig::fromText(text), dir);
-    trainer.run();
-    return sacWeights(trainer);
-  };
-  const std::vector<float> one = train(kTinyConfig, "one"), a = train(three, "a"),
-                           b = train(three, "b");
-  EXPECT_EQ(a, b) << "same seed, same weights";
-  EXPECT_NE(a, one) << "the targets reach SAC";
-}
-
 std::string withTrain(const std::string& text, const std::string& keys) {
   std::string out = text;
   out.replace(out.find("train: {"), 8, "train: {" + keys + ", ");
   return out;
 }
 
+// SAC's weights after the config's whole run, in a fresh directory of that name.
+std::vector<float> trainedWeights(const std::string& text, const std::string& name) {
+  const std::string dir = testing::TempDir() + "cemrl_batch_" + name;
+  std::filesystem::remove_all(dir);
+  CemrlTrainer trainer(CemrlConfig::fromText(text), dir);
+  trainer.run();
+  return sacWeights(trainer);
+}
+
+TEST(SacBatchBuilder, TheTrainerLearnsOnNStepTargets) {
+  const std::string three = withTrain(kTinyConfig, "n_step: 3");
+  const std::vector<float> one = trainedWeights(kTinyConfig, "one"),
+                           a = trainedWeights(three, "nstep_a"),
+                           b = trainedWeights(three, "nstep_b");
+  EXPECT_EQ(a, b) << "same seed, same weights";
+  EXPECT_NE(a, one) << "the targets reach SAC";
+}
+
 TEST(SacBatchBuilder, TheTrainerCentresRewardsOnTheBuffersMean) {
   EXPECT_FALSE(CemrlConfig::fromText(kTinyConfig).train.reward_centering);
   const std::string centred = withTrain(kTinyConfig, "reward_centering: true");
-  auto train = [](const std::string& text, const std::string& name) {
-    const std::string dir = testing::TempDir() + "cemrl_centring_" + name;
-    std::filesystem::remove_all(dir);
-    CemrlTrainer trainer(CemrlConfig::fromText(text), dir);
-    trainer.run();
-    return sacWeights(trainer);
-  };
-  const std::vector<float> plain = train(kTinyConfig, "plain"), a = train(centred, "a"),
-                           b = train(centred, "b");
+  const std::vector<float> plain = trainedWeights(kTinyConfig, "plain"),
+                           a = trainedWeights(centred, "centred_a"),
+                           b = trainedWeights(centred, "centred_b");
   EXPECT_EQ(a, b) << "same seed, same weights";
   EXPECT_NE(a, plain) << "the offset reaches SAC's targets";
 }
