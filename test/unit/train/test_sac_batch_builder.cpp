@@ -169,23 +169,24 @@ std::vector<float> trainedWeights(const std::string& text, const std::string& na
   return sacWeights(trainer);
 }
 
+// Training with the train keys repeats to the bit with the seed and ends with other
+// weights than the tiny config's own: the setting reaches SAC's updates.
+void expectSeededAndEffective(const std::string& keys, const std::string& name) {
+  const std::string changed = withTrain(kTinyConfig, keys);
+  const std::vector<float> plain = trainedWeights(kTinyConfig, "plain"),
+                           a = trainedWeights(changed, name + "_a"),
+                           b = trainedWeights(changed, name + "_b");
+  EXPECT_EQ(a, b) << keys << ": same seed, same weights";
+  EXPECT_NE(a, plain) << keys << ": no effect on SAC";
+}
+
 TEST(SacBatchBuilder, TheTrainerLearnsOnNStepTargets) {
-  const std::string three = withTrain(kTinyConfig, "n_step: 3");
-  const std::vector<float> one = trainedWeights(kTinyConfig, "one"),
-                           a = trainedWeights(three, "nstep_a"),
-                           b = trainedWeights(three, "nstep_b");
-  EXPECT_EQ(a, b) << "same seed, same weights";
-  EXPECT_NE(a, one) << "the targets reach SAC";
+  expectSeededAndEffective("n_step: 3", "nstep");
 }
 
 TEST(SacBatchBuilder, TheTrainerCentresRewardsOnTheBuffersMean) {
   EXPECT_FALSE(CemrlConfig::fromText(kTinyConfig).train.reward_centering);
-  const std::string centred = withTrain(kTinyConfig, "reward_centering: true");
-  const std::vector<float> plain = trainedWeights(kTinyConfig, "plain"),
-                           a = trainedWeights(centred, "centred_a"),
-                           b = trainedWeights(centred, "centred_b");
-  EXPECT_EQ(a, b) << "same seed, same weights";
-  EXPECT_NE(a, plain) << "the offset reaches SAC's targets";
+  expectSeededAndEffective("reward_centering: true", "centred");
 }
 
 TEST(SacBatchBuilder, RewardCentringIsRefusedWhereEpisodesEndInTerminals) {
