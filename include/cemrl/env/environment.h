@@ -36,6 +36,11 @@ class Environment {
   double dt() const { return dt_; }
   const TaskSet& taskSet() const { return task_set_; }
   const Robot& robot() const { return *robot_; }
+  // Whether an episode can end in a terminal state (Transition::done), not only by the
+  // time limit: a robot with a healthy-state check and env.terminate_when_unhealthy.
+  bool canTerminate() const {
+    return robot_->hasHealthCheck() && config_.terminate_when_unhealthy;
+  }
 
   // Tasks for resets and trigger re-draws come from this split (default Train).
   void setTaskSplit(TaskSplit split) { split_ = split; }

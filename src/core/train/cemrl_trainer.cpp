@@ -54,8 +54,7 @@ CemrlTrainer::CemrlTrainer(const CemrlConfig& config, std::string out_dir)
       ablation_(runAblation(config)),
       batch_builder_({config.train.n_step, config.sac.gamma, config.train.same_next_z}) {
   env_ = std::make_unique<Environment>(config.env);
-  if (config.train.reward_centering && env_->robot().hasHealthCheck() &&
-      config.env.terminate_when_unhealthy) {
+  if (config.train.reward_centering && env_->canTerminate()) {
     // With terminal states a constant shift changes what is optimal: a negative mean
     // would pay the robot to fall early.
     throw std::invalid_argument(
