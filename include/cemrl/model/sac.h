@@ -161,6 +161,8 @@ class Sac {
   void setLogAlpha(Scalar log_alpha) { log_alpha_(0, 0) = log_alpha; }
   Scalar alpha() const;
   Scalar targetEntropy() const { return target_entropy_; }
+  // A scheduled target (train/entropy_schedule.h); throws std::invalid_argument if not finite.
+  void setTargetEntropy(Scalar target);
   const SacConfig& config() const { return config_; }
 
   // The networks: policy [s, z] -> [mean; log_std] (2A), critics [s, z, a] -> 1.

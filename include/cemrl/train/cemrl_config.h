@@ -9,6 +9,7 @@
 #include "cemrl/model/decoder.h"
 #include "cemrl/model/gmm_encoder.h"
 #include "cemrl/model/sac.h"
+#include "cemrl/train/entropy_schedule.h"
 #include "cemrl/train/latent_ablation.h"
 #include "cemrl/train/reconstruction_trainer.h"
 
@@ -77,6 +78,7 @@ struct CemrlConfig {
   DecoderConfig decoder;
   ReconstructionConfig reconstruction;
   SacConfig sac;
+  EntropySchedule entropy_schedule;  // sac.target_entropy_final, _anneal_steps
   TrainLoopConfig train;
   EvalConfig eval;
   // The policy's view of z in collection, SAC updates and evaluation (paper 7.2).

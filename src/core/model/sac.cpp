@@ -96,6 +96,14 @@ void Sac<Scalar>::setThreads(int threads) {
 }
 
 template <typename Scalar>
+void Sac<Scalar>::setTargetEntropy(Scalar target) {
+  if (!std::isfinite(target)) {
+    throw std::invalid_argument("Sac: target_entropy must be finite");
+  }
+  target_entropy_ = target;
+}
+
+template <typename Scalar>
 Scalar Sac<Scalar>::alpha() const {
   return std::exp(log_alpha_(0, 0));
 }

@@ -126,6 +126,20 @@ CemrlConfig CemrlConfig::fromYaml(const YAML::Node& root) {
     c.sac.target_entropy = sac.get("target_entropy", 0.0);
   }
   c.sac.initial_log_alpha = sac.get("initial_log_alpha", c.sac.initial_log_alpha);
+  if (sac.child("target_entropy_final") && !sac.child("target_entropy_final").IsNull()) {
+    auto& schedule = c.entropy_schedule;
+    schedule.final = sac.get("target_entropy_final", 0.0);
+    const std::vector<double> steps = sac.get("target_entropy_anneal_steps", std::vector<double>{});
+    require(std::isfinite(*schedule.final), "sac.target_entropy_final must be finite");
+    require(steps.size() == 2 && steps[0] >= 0 && steps[1] >= steps[0] && steps[1] < 1e15,
+            "sac.target_entropy_final needs sac.target_entropy_anneal_steps: [start, end], "
+            "env steps with 0 <= start <= end");
+    schedule.start_step = static_cast<uint64_t>(steps[0]);
+    schedule.end_step = static_cast<uint64_t>(steps[1]);
+  } else {
+    require(!sac.child("target_entropy_anneal_steps"),
+            "sac.target_entropy_anneal_steps without sac.target_entropy_final");
+  }
   sac.finish();
   c.sac.obs_dim = obs;
   c.sac.action_dim = act;

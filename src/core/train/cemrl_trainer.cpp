@@ -168,6 +168,13 @@ SacLosses CemrlTrainer::trainSac(int steps) {
     batch_builder_.setRewardOffset(static_cast<float>(
         buffer_->rewards().head(buffer_->size()).cast<double>().mean()));
   }
+  if (config_.entropy_schedule.active()) {
+    // From the steps collected, which the checkpoint keeps: a resumed run repeats it.
+    const double initial =
+        config_.sac.target_entropy.value_or(-static_cast<double>(config_.sac.action_dim));
+    model_->sac().setTargetEntropy(
+        static_cast<float>(config_.entropy_schedule.at(initial, model_->env_steps)));
+  }
   for (int i = 0; i < steps; ++i) {
     buffer_->sample(B, rng_, slots_);
     batch_builder_.fill(*buffer_, slots_, batch_);
@@ -270,8 +277,9 @@ void CemrlTrainer::appendCsv(const EpochLog& log) {
            "eval_velocity_error_switch,eval_settle_ticks_switch,eval_settled_fraction_switch,"
            "eval_velocity_error_fixed,elbo_loss,elbo_validation,state_loss,reward_loss,kl_z,"
            "kl_y,recon_steps,q1_loss,q2_loss,policy_loss,alpha,log_pi";
-    // Pearl runs only: plain runs keep the columns they always had.
+    // Pearl and scheduled-entropy runs only: plain runs keep the columns they always had.
     if (pearl()) out << ",eval_return_few_shot";
+    if (config_.entropy_schedule.active()) out << ",target_entropy";
     out << '\n';
   }
   const auto& r = log.reconstruction;
@@ -286,6 +294,7 @@ void CemrlTrainer::appendCsv(const EpochLog& log) {
       << ',' << r.kl_z << ',' << r.kl_y << ',' << r.steps << ',' << s.q1_loss << ',' << s.q2_loss
       << ',' << s.policy_loss << ',' << s.alpha << ',' << s.log_pi_mean;
   if (pearl()) out << ',' << ev(log.eval_few_shot.final_return);
+  if (config_.entropy_schedule.active()) out << ',' << model_->sac().targetEntropy();
   out << '\n';
 }
 

@@ -1,0 +1,13 @@
+#include "cemrl/train/entropy_schedule.h"
+
+namespace cemrl {
+
+double EntropySchedule::at(double initial, uint64_t env_steps) const {
+  if (!final || env_steps <= start_step) return initial;
+  if (env_steps >= end_step) return *final;
+  const double progress = static_cast<double>(env_steps - start_step) /
+                          static_cast<double>(end_step - start_step);
+  return initial + progress * (*final - initial);
+}
+
+}  // namespace cemrl
