@@ -2,12 +2,14 @@
 """Plot the evaluation returns of several cemrl_train runs against env steps (PNG).
 
 usage: plot_compare.py A/progress.csv B/progress.csv ... --label A --label B
-                       [--out compare.png] [--reference NAME] [--max-steps N]
+                       [--out compare.png] [--reference NAME] [--max-steps N] [--collect]
 
 Per run: the per-epoch evaluation with the task fixed per episode (zero-shot, the
 CEMRL protocol) and, for pearl-mode runs, the few-shot return (PEARL's protocol: the
-last of a task's episodes, posterior from the earlier ones); the released CEMRL results
-as reference points.
+last of a task's episodes, posterior from the earlier ones); with --collect also the
+mean return of the epoch's collection episodes (the stochastic policy on training tasks),
+which shows where the deterministic policy falls behind the one it was trained as; the
+released CEMRL results as reference points.
 """
 import argparse
 import math
@@ -29,6 +31,8 @@ def main():
     ap.add_argument("--max-steps", type=float, default=math.inf,
                     help="leave out epochs past this many env steps")
     ap.add_argument("--title", default=None)
+    ap.add_argument("--collect", action="store_true",
+                    help="also draw the collection return (stochastic policy), dotted")
     args = ap.parse_args()
     if args.label and len(args.label) != len(args.csv):
         ap.error(f"{len(args.label)} labels for {len(args.csv)} CSVs")
@@ -40,6 +44,9 @@ def main():
         steps = [s / 1e3 for s in column(rows, "env_steps")]
         line, = ax.plot(*finite(steps, column(rows, "eval_return_fixed")), "o-", ms=3,
                         label=f"{label}: zero-shot, task fixed")
+        if args.collect:
+            ax.plot(steps, column(rows, "collect_return"), ":", color=line.get_color(),
+                    label=f"{label}: collection (stochastic policy)")
         few = column(rows, "eval_return_few_shot")
         if not all(math.isnan(v) for v in few):
             ax.plot(*finite(steps, few), "--", color=line.get_color(),
