@@ -1,12 +1,13 @@
 // cemrl_eval --checkpoint <file> [--episodes N] [--no-switch | --env-trigger] [--seed S] [--trace csv]
 //            [--ablation config|none|noise|constant|all] [--z-noise-std 5]
-//            [--few-shot-episodes N]
+//            [--few-shot-episodes N] [--stochastic]
 // Zero-shot evaluation of a trained agent on the test tasks of its config. --ablation
 // replaces the z the policy sees at evaluation time (paper 7.2); `all` evaluates the
 // normal encoder, z noise and constant z on the same episodes and prints the drops.
 // A checkpoint trained in pearl mode (train.context_mode: pearl) also gets PEARL's
 // few-shot protocol on --episodes test tasks: N episodes per task, the posterior of each
 // from the earlier ones, the last reported (next to the zero-shot numbers above it).
+// --stochastic acts with samples of the policy (as collection does) in the zero-shot runs.
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -68,6 +69,10 @@ int run(int argc, char** argv) {
                  "pearl-mode checkpoints: episodes per test task in the few-shot protocol "
                  "(default: the config's eval.few_shot_episodes)")
       ->check(CLI::PositiveNumber);
+  bool stochastic = false;
+  app.add_flag("--stochastic", stochastic,
+               "act with samples of the policy, as in collection, instead of its mean "
+               "(zero-shot runs; seeded by --seed)");
   CLI11_PARSE(app, argc, argv);
 
   // Errors propagate to guardedMain, which prints them and exits with status 1.
@@ -107,11 +112,13 @@ int run(int argc, char** argv) {
               : env_trigger ? ("task changed by the env's trigger (" +
                                cemrl::toString(config.env.trigger.mode) + ")").c_str()
                             : "task switches inside episodes");
+  if (stochastic) std::printf("stochastic policy: actions sampled, not its mean\n");
   const bool velocity = config.env.tasks.includes(cemrl::TaskFamily::GoalVelocity);
   double reference = std::nan("");
   for (const Variant& v : variants(ablation, config, noise_std)) {
     cemrl::Evaluator evaluator(config, *model);
     evaluator.setAblation(v.ablation);
+    evaluator.setStochastic(stochastic);
     variant_label = v.ablation.describe();
     // The same seeds for every variant: the drop compares like with like.
     const cemrl::EvalStats s =

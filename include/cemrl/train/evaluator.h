@@ -40,8 +40,9 @@ struct EvalTick {
   const Eigen::VectorXf* policy_z = nullptr;  // the z the policy saw: belief z, ablated
 };
 
-// Evaluates a model zero-shot: deterministic policy, empty context at episode start,
-// the belief inferred at every tick from the last T transitions, on the test tasks.
+// Evaluates a model zero-shot: deterministic policy (unless setStochastic), empty context
+// at episode start, the belief inferred at every tick from the last T transitions, on the
+// test tasks.
 class Evaluator {
  public:
   // The policy sees z through config.ablation unless setAblation replaces it.
@@ -49,6 +50,10 @@ class Evaluator {
 
   // Evaluate with another ablation of the policy's z (cemrl_eval --ablation).
   void setAblation(const LatentAblationConfig& ablation);
+  // Act with samples of the policy, as collection does, instead of tanh of its mean
+  // (cemrl_eval --stochastic): shows whether the deterministic policy that the nodes use
+  // lags the one SAC trained. The samples are seeded per episode from run()'s seed.
+  void setStochastic(bool stochastic) { stochastic_ = stochastic; }
 
   // `switching`: the task changes inside the episode (config.eval.switching), else
   // never. Seeds are seed, seed + 1, ... per episode; the ablation's noise restarts per
@@ -64,6 +69,7 @@ class Evaluator {
   CemrlConfig config_;
   CemrlModel& model_;
   LatentAblation ablation_;
+  bool stochastic_ = false;
 };
 
 }  // namespace cemrl

@@ -31,7 +31,7 @@ EvalStats Evaluator::run(int episodes, const TriggerConfig& trigger, uint64_t se
   const int O = env.observationDim(), D = config_.encoder.latent_dim;
   Eigen::MatrixXf obs_z(O + D, 1);
   Eigen::VectorXd action(env.actionDim());
-  std::mt19937_64 unused_rng(0);  // deterministic acting draws nothing
+  std::mt19937_64 action_rng(0);  // deterministic acting draws nothing
   const bool velocity = ec.tasks.includes(TaskFamily::GoalVelocity);
   Eigen::VectorXf policy_z(D);
   Eigen::RowVectorXf task(1);
@@ -55,6 +55,11 @@ EvalStats Evaluator::run(int episodes, const TriggerConfig& trigger, uint64_t se
       std::mt19937_64 mixer(seq);
       ablation_.seed(mixer());
     }
+    if (stochastic_) {
+      // Its own stream, apart from the env's (seed + e) and the ablation's.
+      std::seed_seq seq{uint64_t{0x5ac}, seed + e};
+      action_rng.seed(seq);
+    }
     double episode_return = 0;
     // Settling: ticks since the last change, and a short moving average of |v - goal|.
     int since_change = 0;
@@ -69,7 +74,7 @@ EvalStats Evaluator::run(int episodes, const TriggerConfig& trigger, uint64_t se
       ablation_.apply(policy_z, task);
       obs_z.topRows(O) = t->next_state.cast<float>();
       obs_z.bottomRows(D) = policy_z;
-      action = model_.sac().act(obs_z, true, unused_rng).cast<double>();
+      action = model_.sac().act(obs_z, !stochastic_, action_rng).cast<double>();
       t = &env.step(action);
       if (on_tick) on_tick(EvalTick{e, t, &belief, &policy_z});
       episode_return += t->reward;
