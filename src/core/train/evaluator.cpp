@@ -31,7 +31,7 @@ EvalStats Evaluator::run(int episodes, const TriggerConfig& trigger, uint64_t se
   const int O = env.observationDim(), D = config_.encoder.latent_dim;
   Eigen::MatrixXf obs_z(O + D, 1);
   Eigen::VectorXd action(env.actionDim());
-  std::mt19937_64 action_rng(0);  // deterministic acting draws nothing
+  std::mt19937_64 action_rng(0);  // reseeded per episode when stochastic; the mean draws nothing
   const bool velocity = ec.tasks.includes(TaskFamily::GoalVelocity);
   Eigen::VectorXf policy_z(D);
   Eigen::RowVectorXf task(1);

@@ -64,7 +64,7 @@ TEST(EntropySchedule, ConfigKeysAndTheirErrors) {
   }
 }
 
-// The tiny run collects 2 x 2 episodes of 40 steps: 80 steps before epoch 1's updates,
+// The tiny run collects 2 episodes of 40 steps per epoch: 80 steps before epoch 1's updates,
 // 160 before epoch 2's.
 TEST(EntropySchedule, TheTrainerUpdatesOnTheScheduledTarget) {
   const std::string dir = testing::TempDir() + "cemrl_entropy_schedule";
