@@ -28,12 +28,17 @@ struct SacConfig {
   double alpha_lr = 3e-4;
   double gamma = 0.99;
   double tau = 5e-3;
-  std::optional<double> target_entropy;  // unset: -action_dim
+  std::optional<double> target_entropy;  // unset: -action_dim (initialTargetEntropy)
   double initial_log_alpha = 0.0;
   std::uint64_t seed = 0;  // network initialisation
   // Threads of update(): 2 runs the two critics' work side by side (nn::TaskPair); the
   // result is the same to the bit as with 1.
   int threads = 1;
+
+  // The target the temperature starts from: target_entropy, else -action_dim.
+  double initialTargetEntropy() const {
+    return target_entropy.value_or(-static_cast<double>(action_dim));
+  }
 };
 
 // One minibatch, one column per sample. not_done = 1 - done, where a time-limit

@@ -65,8 +65,7 @@ Sac<Scalar>::Sac(const SacConfig& config, std::mt19937_64&& init_rng)
       a_(config.action_dim),
       gamma_(static_cast<Scalar>(config.gamma)),
       tau_(static_cast<Scalar>(config.tau)),
-      target_entropy_(static_cast<Scalar>(
-          config.target_entropy.value_or(-static_cast<double>(config.action_dim)))),
+      target_entropy_(static_cast<Scalar>(config.initialTargetEntropy())),
       // Initialisation order fixes the rng stream: policy, Q1, Q2.
       policy_(widths(o_ + d_, config.hidden_sizes, 2 * a_), init_rng),
       q1_(widths(o_ + d_ + a_, config.hidden_sizes, 1), init_rng),

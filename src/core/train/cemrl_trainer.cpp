@@ -170,10 +170,8 @@ SacLosses CemrlTrainer::trainSac(int steps) {
   }
   if (config_.entropy_schedule.active()) {
     // From the steps collected, which the checkpoint keeps: a resumed run repeats it.
-    const double initial =
-        config_.sac.target_entropy.value_or(-static_cast<double>(config_.sac.action_dim));
-    model_->sac().setTargetEntropy(
-        static_cast<float>(config_.entropy_schedule.at(initial, model_->env_steps)));
+    model_->sac().setTargetEntropy(static_cast<float>(
+        config_.entropy_schedule.at(config_.sac.initialTargetEntropy(), model_->env_steps)));
   }
   for (int i = 0; i < steps; ++i) {
     buffer_->sample(B, rng_, slots_);
