@@ -5,11 +5,14 @@
 # RUN_DIR   a cemrl_train output or weights/<name>: model.ckpt, progress.csv
 # REFERENCE released-CEMRL curve for plot_training.py (e.g. cheetah-non-stationary-vel)
 # EPISODES  evaluation episodes on test tasks, with and without task switches (10)
+# MORE_EPISODES (environment, default 100): a second evaluation on that many test episodes,
+#           the first EPISODES of them the same, without traces: a return with less spread
 # Writes into OUT_DIR: eval_{switch,fixed,env}.txt/.csv (cemrl_eval: eval.switching, no
-# change, the env's own trigger), learning_curve.png, {switch,fixed,env}_encoding.png +
-# .txt (z against the true goal, Spearman rho), and, from a bag recorded through the ROS
-# graph in real time (45 s, task switches by GRAPH_TRIGGER, default time), graph.bag,
-# graph_velocity.png and graph_belief.png.
+# change, the env's own trigger), eval_{switch,fixed}_more.txt (MORE_EPISODES),
+# learning_curve.png, {switch,fixed,env}_encoding.png + .txt (z against the true goal,
+# Spearman rho), and, from a bag recorded through the ROS graph in real time (45 s, task
+# switches by GRAPH_TRIGGER, default time), graph.bag, graph_velocity.png and
+# graph_belief.png.
 set -euo pipefail
 export PATH=/usr/bin:/bin:/usr/sbin:/sbin:${PATH}
 export ROS_HOSTNAME=${ROS_HOSTNAME:-localhost}
@@ -37,6 +40,11 @@ bin=$ws/devel/lib/cemrl_ros
 # the run is about.
 "$bin/cemrl_eval" --checkpoint "$run/model.ckpt" --episodes "$episodes" --env-trigger \
   --trace "$out/eval_env.csv" | tee "$out/eval_env.txt"
+more_episodes=${MORE_EPISODES:-100}
+"$bin/cemrl_eval" --checkpoint "$run/model.ckpt" --episodes "$more_episodes" \
+  | tee "$out/eval_switch_more.txt"
+"$bin/cemrl_eval" --checkpoint "$run/model.ckpt" --episodes "$more_episodes" --no-switch \
+  | tee "$out/eval_fixed_more.txt"
 for kind in switch fixed env; do
   # cheetah-continual-dir's fixed episodes all run forward: nothing to rank z against.
   if [ "$(tail -n +2 "$out/eval_$kind.csv" | cut -d, -f4 | sort -u | wc -l)" -lt 2 ]; then
