@@ -1,6 +1,6 @@
 // cemrl_eval --checkpoint <file> [--episodes N] [--no-switch | --env-trigger] [--seed S] [--trace csv]
 //            [--ablation config|none|noise|constant|all] [--z-noise-std 5]
-//            [--few-shot-episodes N] [--stochastic]
+//            [--few-shot-episodes N] [--stochastic] [--tasks test|train]
 // Zero-shot evaluation of a trained agent on the test tasks of its config. --ablation
 // replaces the z the policy sees at evaluation time (paper 7.2); `all` evaluates the
 // normal encoder, z noise and constant z on the same episodes and prints the drops.
@@ -49,7 +49,8 @@ int run(int argc, char** argv) {
   double noise_std = 5.0;
   int few_shot_episodes = 0;
   app.add_option("--checkpoint", checkpoint, "model.ckpt or checkpoint.ckpt")->required();
-  app.add_option("--episodes", episodes, "episodes on test tasks")->check(CLI::PositiveNumber);
+  app.add_option("--episodes", episodes, "episodes (on the test tasks unless --tasks train)")
+      ->check(CLI::PositiveNumber);
   bool env_trigger = false;
   auto* fixed = app.add_flag("--no-switch", no_switch, "keep the task fixed inside each episode");
   app.add_flag("--env-trigger", env_trigger,
@@ -70,6 +71,11 @@ int run(int argc, char** argv) {
                  "(default: the config's eval.few_shot_episodes)")
       ->check(CLI::PositiveNumber);
   bool stochastic = false;
+  std::string tasks = "test";
+  app.add_option("--tasks", tasks,
+                 "the task set episodes draw from: test, or train to pick a model on "
+                 "episodes the test report does not share (scripts/select_model.sh)")
+      ->check(CLI::IsMember({"test", "train"}));
   app.add_flag("--stochastic", stochastic,
                "act with samples of the policy, as in collection, instead of its mean "
                "(zero-shot runs; seeded by --seed)");
@@ -113,12 +119,14 @@ int run(int argc, char** argv) {
                                cemrl::toString(config.env.trigger.mode) + ")").c_str()
                             : "task switches inside episodes");
   if (stochastic) std::printf("stochastic policy: actions sampled, not its mean\n");
+  if (tasks == "train") std::printf("on the training tasks\n");
   const bool velocity = config.env.tasks.includes(cemrl::TaskFamily::GoalVelocity);
   double reference = std::nan("");
   for (const Variant& v : variants(ablation, config, noise_std)) {
     cemrl::Evaluator evaluator(config, *model);
     evaluator.setAblation(v.ablation);
     evaluator.setStochastic(stochastic);
+    evaluator.setTaskSplit(tasks == "train" ? cemrl::TaskSplit::Train : cemrl::TaskSplit::Test);
     variant_label = v.ablation.describe();
     // The same seeds for every variant: the drop compares like with like.
     const cemrl::EvalStats s =

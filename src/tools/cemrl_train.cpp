@@ -1,4 +1,5 @@
 // cemrl_train --config <yaml or shipped name> --out <dir> [--resume] [--epochs N] [--threads 1|2]
+//             [--keep-models-from EPOCH]
 // ROS-free CEMRL training, in-process at full speed, on the same core as the nodes.
 #include <cmath>
 #include <cstdio>
@@ -26,6 +27,7 @@ int run(int argc, char** argv) {
   bool resume = false;
   int epochs = -1;
   int threads = 0;
+  int keep_models_from = 0;
   app.add_option("--config", config_path, "YAML config file (env, encoder, decoder, "
                  "reconstruction, sac, train, eval sections), or a shipped config's name "
                  "(hopper_stationary_vel: config/hopper_stationary_vel.yaml)")->required();
@@ -36,6 +38,10 @@ int run(int argc, char** argv) {
   app.add_option("--threads", threads, "threads of the SAC and ELBO updates, 1 or 2 "
                  "(override train.threads; the same result, 2 is faster on two free cores)")
       ->check(CLI::Range(1, 2));
+  app.add_option("--keep-models-from", keep_models_from,
+                 "keep the weights of every epoch from this one on as "
+                 "<out>/models/model_<epoch>.ckpt, to pick one with scripts/select_model.sh")
+      ->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
 
   // Errors propagate to guardedMain, which prints them and exits with status 1.
@@ -48,6 +54,7 @@ int run(int argc, char** argv) {
     return 2;
   }
   cemrl::CemrlTrainer trainer(config, out_dir);
+  trainer.keepModelsFrom(keep_models_from);
   if (resume) {
     trainer.resume();
     std::printf("resumed %s at epoch %d, %lu env steps\n", out_dir.c_str(), trainer.epoch(),

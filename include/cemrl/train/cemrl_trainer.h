@@ -47,8 +47,9 @@ struct EpochLog {
 //
 // Output directory: checkpoint.ckpt (everything needed to resume, the replay buffer too
 // when train.snapshot_buffer), model.ckpt (weights only, what the nodes and cemrl_eval
-// load), progress.csv (one row per epoch), config.yaml. Runs of older versions kept the
-// buffer in a separate buffer.snapshot; resume still reads it.
+// load), progress.csv (one row per epoch), config.yaml, and with keepModelsFrom
+// models/model_<epoch>.ckpt (the weights of each epoch from then on). Runs of older
+// versions kept the buffer in a separate buffer.snapshot; resume still reads it.
 class CemrlTrainer {
  public:
   CemrlTrainer(const CemrlConfig& config, std::string out_dir);
@@ -75,6 +76,12 @@ class CemrlTrainer {
                      bool done, float task_param, const std::string& task_name = "");
   void saveCheckpoint();
   std::string modelPath() const;
+  // From this epoch on (0: never) every epoch's weights are kept as
+  // models/model_<epoch>.ckpt beside model.ckpt, which only ever holds the last: the
+  // deterministic policy's return moves a lot between epochs, so that a model can be
+  // picked on episodes the report does not use (scripts/select_model.sh). Not part of
+  // the config: a resumed run may keep models or not.
+  void keepModelsFrom(int epoch) { keep_models_from_ = epoch; }
 
   CemrlModel& model() { return *model_; }
   ReplayBuffer& buffer() { return *buffer_; }
@@ -87,6 +94,7 @@ class CemrlTrainer {
   bool pearl() const { return config_.train.context_mode == ContextMode::Pearl; }
   SacLosses trainSac(int steps);
   void appendCsv(const EpochLog& log);
+  void saveModel(const std::string& path) const;
 
   CemrlConfig config_;
   std::string out_dir_;
@@ -100,6 +108,7 @@ class CemrlTrainer {
   LatentAblation ablation_;
   uint64_t episodes_collected_ = 0;
   double wall_offset_ = 0.0;  // wall time of the run before this process
+  int keep_models_from_ = 0;
   // Pearl mode: the training task of every collected episode, and the buffer grouped
   // by it (re-indexed before each use).
   std::unordered_map<uint64_t, int> episode_task_;

@@ -42,7 +42,7 @@ struct EvalTick {
 
 // Evaluates a model zero-shot: deterministic policy (unless setStochastic), empty context
 // at episode start, the belief inferred at every tick from the last T transitions, on the
-// test tasks.
+// test tasks (unless setTaskSplit).
 class Evaluator {
  public:
   // The policy sees z through config.ablation unless setAblation replaces it.
@@ -54,6 +54,9 @@ class Evaluator {
   // (cemrl_eval --stochastic): shows whether the deterministic policy that the nodes use
   // lags the one SAC trained. The samples are seeded per episode from run()'s seed.
   void setStochastic(bool stochastic) { stochastic_ = stochastic; }
+  // The tasks episodes are drawn from (test by default): picking a model on the training
+  // tasks keeps the test tasks for the report (cemrl_eval --tasks train).
+  void setTaskSplit(TaskSplit split) { split_ = split; }
 
   // `switching`: the task changes inside the episode (config.eval.switching), else
   // never. Seeds are seed, seed + 1, ... per episode; the ablation's noise restarts per
@@ -70,6 +73,7 @@ class Evaluator {
   CemrlModel& model_;
   LatentAblation ablation_;
   bool stochastic_ = false;
+  TaskSplit split_ = TaskSplit::Test;
 };
 
 }  // namespace cemrl

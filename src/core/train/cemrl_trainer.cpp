@@ -255,6 +255,10 @@ EpochLog CemrlTrainer::update(double collect_return, double collect_seconds) {
   log.env_steps = model_->env_steps;
   appendCsv(log);
   if (log.epoch % config_.train.checkpoint_every == 0) saveCheckpoint();
+  if (keep_models_from_ > 0 && log.epoch >= keep_models_from_) {
+    fs::create_directories(out_dir_ + "/models");
+    saveModel(out_dir_ + "/models/model_" + std::to_string(log.epoch) + ".ckpt");
+  }
   return log;
 }
 
@@ -296,11 +300,15 @@ void CemrlTrainer::appendCsv(const EpochLog& log) {
   out << '\n';
 }
 
-void CemrlTrainer::saveCheckpoint() {
-  ++model_->version;
+void CemrlTrainer::saveModel(const std::string& path) const {
   Checkpoint weights;
   model_->write(weights, false);
-  weights.save(out_dir_ + "/" + kModel);
+  weights.save(path);
+}
+
+void CemrlTrainer::saveCheckpoint() {
+  ++model_->version;
+  saveModel(out_dir_ + "/" + kModel);
 
   Checkpoint full;
   model_->write(full, true);

@@ -25,7 +25,7 @@ EvalStats Evaluator::run(int episodes, const TriggerConfig& trigger, uint64_t se
   if (config_.eval.episode_length > 0) ec.episode_length = config_.eval.episode_length;
   ec.trigger = trigger;
   Environment env(ec);
-  env.setTaskSplit(TaskSplit::Test);
+  env.setTaskSplit(split_);
   TaskInference inference(model_.encoder(), model_.normalizer(), env.observationDim(),
                           env.actionDim());
   const int O = env.observationDim(), D = config_.encoder.latent_dim;

@@ -138,6 +138,25 @@ TEST(CemrlTrainer, WritesCheckpointsThatLoadAndCsv) {
   EXPECT_EQ(lines, 3) << "header and one row per epoch";
 }
 
+TEST(CemrlTrainer, KeepsEveryEpochsModelFromTheChosenEpoch) {
+  CemrlConfig config = CemrlConfig::fromText(kTinyConfig);
+  config.train.epochs = 3;
+  const std::string dir = freshDir("keep_models");
+  CemrlTrainer trainer(config, dir);
+  trainer.keepModelsFrom(2);
+  std::vector<std::vector<float>> weights;
+  trainer.run([&](const EpochLog&) { weights.push_back(allWeights(trainer.model())); });
+  ASSERT_EQ(weights.size(), 3u);
+  EXPECT_FALSE(std::filesystem::exists(dir + "/models/model_1.ckpt"));
+  for (int epoch : {2, 3}) {
+    auto kept = CemrlModel::load(dir + "/models/model_" + std::to_string(epoch) + ".ckpt");
+    EXPECT_EQ(kept->epoch, epoch);
+    EXPECT_EQ(allWeights(*kept), weights[epoch - 1]) << "epoch " << epoch << "'s own weights";
+  }
+  EXPECT_NE(weights[1], weights[2]);
+  EXPECT_EQ(allWeights(*CemrlModel::load(dir + "/model.ckpt")), weights[2]);
+}
+
 TEST(CemrlTrainer, ResumeContinuesExactlyWhereItStopped) {
   CemrlConfig config = CemrlConfig::fromText(kTinyConfig);
   CemrlTrainer straight(config, freshDir("straight"));
