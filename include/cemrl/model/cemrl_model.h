@@ -26,6 +26,7 @@ class CemrlModel {
   GmmEncoder<float>& encoder() { return *encoder_; }
   Decoder<float>& decoder() { return *decoder_; }
   Sac<float>& sac() { return *sac_; }
+  const Sac<float>& sac() const { return *sac_; }
   Normalizer& normalizer() { return normalizer_; }
   const Normalizer& normalizer() const { return normalizer_; }
 
