@@ -42,16 +42,20 @@ sac:
   lr: 3.0e-4
   gamma: 0.99
   tau: 5.0e-3
+  target_entropy: 0
+  target_entropy_final: -6
+  target_entropy_anneal_steps: [100000, 180000]
 train:
-  next_z: same
-  epochs: 100
+  epochs: 66
   seed: 0
+  threads: 2
   buffer_capacity: 1000000
   collect_episodes: 16
   sac_steps: 2000
   sac_batch_size: 256
   checkpoint_every: 1
   snapshot_buffer: true
+  next_z: same
 eval:
   episodes: 5
   switching: {mode: time, min_interval_steps: 100, max_interval_steps: 200}
