@@ -4,8 +4,9 @@
 #   scripts/select_model.sh RUN_DIR [EPISODES]
 # RUN_DIR   a cemrl_train output with models/model_<epoch>.ckpt
 # EPISODES  per model, with the task fixed and with task changes inside episodes (50)
-# Prints one line per model (epoch, env steps, both mean returns, their mean), writes
-# them to RUN_DIR/models/selection.txt and names the model with the highest mean last.
+# Prints one line per model (epoch, env steps, both mean returns, their mean, the file),
+# writes them to RUN_DIR/models/selection.txt and names the model with the highest mean
+# last.
 # The deterministic policy's return moves a lot from one epoch to the next (see
 # docs/results.md), so the last epoch is not always a good one to ship.
 set -euo pipefail
@@ -17,7 +18,7 @@ run=${1:?usage: select_model.sh RUN_DIR [EPISODES]}
 episodes=${2:-50}
 eval_bin=$ws/devel/lib/cemrl_ros/cemrl_eval
 [ -x "$eval_bin" ] || { echo "no $eval_bin: run scripts/cemrl.sh build first" >&2; exit 1; }
-models=$(find -H "$run/models" -maxdepth 1 -name 'model_*.ckpt' 2>/dev/null | sort -t_ -k2 -n)
+models=$(find -H "$run/models" -maxdepth 1 -name 'model_*.ckpt' 2>/dev/null | sort -V)
 [ -n "$models" ] || { echo "no $run/models/model_*.ckpt: train with --keep-models-from" >&2; exit 1; }
 
 mean_return() {  # cemrl_eval's output -> its mean return
@@ -25,16 +26,16 @@ mean_return() {  # cemrl_eval's output -> its mean return
 }
 out=$run/models/selection.txt
 tmp=$out.tmp
-echo "# cemrl_eval --tasks train --episodes $episodes: epoch env_steps fixed switching mean" >"$tmp"
+echo "# cemrl_eval --tasks train --episodes $episodes: epoch env_steps fixed switching mean file" >"$tmp"
 for m in $models; do
   fixed_out=$("$eval_bin" --checkpoint "$m" --episodes "$episodes" --tasks train --no-switch)
   epoch=$(head -n 1 <<<"$fixed_out" | sed -E 's/.*epoch ([0-9]+)\).*/\1/')
   steps=$(head -n 1 <<<"$fixed_out" | sed -E 's/.*, ([0-9]+) env steps.*/\1/')
   fixed=$(mean_return <<<"$fixed_out")
   switching=$("$eval_bin" --checkpoint "$m" --episodes "$episodes" --tasks train | mean_return)
-  awk -v e="$epoch" -v s="$steps" -v f="$fixed" -v w="$switching" \
-    'BEGIN {printf "%d %d %.1f %.1f %.1f\n", e, s, f, w, (f + w) / 2}' | tee -a "$tmp"
+  awk -v e="$epoch" -v s="$steps" -v f="$fixed" -v w="$switching" -v m="$m" \
+    'BEGIN {printf "%d %d %.1f %.1f %.1f %s\n", e, s, f, w, (f + w) / 2, m}' | tee -a "$tmp"
 done
 mv "$tmp" "$out"
-best=$(grep -v '^#' "$out" | sort -k5 -g -r | head -n 1 | cut -d' ' -f1)
-echo "best: $run/models/model_$best.ckpt (written to $out)"
+best=$(grep -v '^#' "$out" | sort -k5 -g -r | head -n 1 | cut -d' ' -f6)
+echo "best: $best (written to $out)"
