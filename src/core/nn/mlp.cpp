@@ -8,7 +8,8 @@
 namespace cemrl::nn {
 
 template <typename Scalar>
-Mlp<Scalar>::Mlp(const std::vector<Index>& widths, std::mt19937_64& rng) : widths_(widths) {
+Mlp<Scalar>::Mlp(const std::vector<Index>& widths, std::mt19937_64& rng, bool layer_norm)
+    : widths_(widths) {
   if (widths.size() < 2) throwShape("Mlp", "needs at least {in, out} widths, got " +
                                                std::to_string(widths.size()));
   const std::size_t n = widths.size() - 1;
@@ -25,6 +26,7 @@ Mlp<Scalar>::Mlp(const std::vector<Index>& widths, std::mt19937_64& rng) : width
     }
   }
   relus_.resize(n - 1);
+  if (layer_norm) norms_.resize(n - 1);
 }
 
 template <typename Scalar>
@@ -33,6 +35,7 @@ const typename Mlp<Scalar>::Mat& Mlp<Scalar>::forward(const ConstRef<Scalar>& x)
     requireShape("Mlp", "input", x.rows(), x.cols(), inFeatures(), -1);
   const Mat* h = &linears_[0].forward(x);
   for (std::size_t i = 0; i < relus_.size(); ++i) {
+    if (!norms_.empty()) h = &norms_[i].forward(*h);
     h = &relus_[i].forward(*h);
     h = &linears_[i + 1].forward(*h);
   }
@@ -48,6 +51,7 @@ const typename Mlp<Scalar>::Mat& Mlp<Scalar>::backward(const ConstRef<Scalar>& d
   const Mat* g = &linears_.back().backward(dy);
   for (std::size_t i = relus_.size(); i-- > 0;) {
     g = &relus_[i].backward(*g);
+    if (!norms_.empty()) g = &norms_[i].backward(*g);
     g = &linears_[i].backward(*g, i > 0 || input_grad);
   }
   return *g;

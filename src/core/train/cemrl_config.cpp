@@ -126,6 +126,7 @@ CemrlConfig CemrlConfig::fromYaml(const YAML::Node& root) {
     c.sac.target_entropy = sac.get("target_entropy", 0.0);
   }
   c.sac.initial_log_alpha = sac.get("initial_log_alpha", c.sac.initial_log_alpha);
+  c.sac.critic_layer_norm = sac.get("critic_layer_norm", c.sac.critic_layer_norm);
   if (sac.child("target_entropy_final") && !sac.child("target_entropy_final").IsNull()) {
     auto& schedule = c.entropy_schedule;
     schedule.final = sac.get("target_entropy_final", 0.0);

@@ -58,8 +58,9 @@ SacBatch<Scalar> randomBatch(const SacConfig& c, Index b, std::mt19937_64& rng) 
   return batch;
 }
 
-SacConfig smallConfig(std::uint64_t seed) {
+SacConfig smallConfig(std::uint64_t seed, bool critic_layer_norm = false) {
   SacConfig c;
+  c.critic_layer_norm = critic_layer_norm;
   c.obs_dim = 3;
   c.latent_dim = 2;
   c.action_dim = 2;
@@ -92,13 +93,13 @@ std::vector<Matrix<Scalar>> gradSnapshot(const ParamList<Scalar>& params) {
   return out;
 }
 
-// Smallest |pre-activation| over the hidden layers' last forward: central differences
+// Smallest |ReLU input| over the hidden layers' last forward: central differences
 // must not straddle a ReLU kink.
 template <typename Scalar>
 double reluMargin(const cemrl::nn::Mlp<Scalar>& net) {
   double m = INFINITY;
   for (std::size_t i = 0; i + 1 < net.layers().size(); ++i)
-    m = std::min(m, static_cast<double>(net.layers()[i].output().cwiseAbs().minCoeff()));
+    m = std::min(m, static_cast<double>(net.activationInput(i).cwiseAbs().minCoeff()));
   return m;
 }
 
@@ -181,9 +182,14 @@ void enlargeLastLayers(Sac<double>& agent, std::mt19937_64& rng) {
 }  // namespace
 
 TEST(SacGradient, ActorLossMatchesFiniteDifferences) {
+  for (bool layer_norm : {false, true})
   for (double alpha : {0.0, 0.7}) {  // 0: the critic path alone
     SCOPED_TRACE(alpha);
-    Sac<double> agent(smallConfig(11));
+    SCOPED_TRACE(layer_norm ? "critic layer norm" : "plain critics");
+    Sac<double> agent(smallConfig(11, layer_norm));
+    ASSERT_EQ(agent.q1().hasLayerNorm(), layer_norm);
+    ASSERT_EQ(agent.targetQ2().hasLayerNorm(), layer_norm);
+    ASSERT_FALSE(agent.policy().hasLayerNorm());
     std::mt19937_64 rng(12);
     enlargeLastLayers(agent, rng);
     const Index b = 6;
@@ -231,7 +237,9 @@ TEST(SacGradient, ActorLossMatchesFiniteDifferences) {
 }
 
 TEST(SacGradient, CriticLossMatchesFiniteDifferences) {
-  Sac<double> agent(smallConfig(13));
+  for (bool layer_norm : {false, true}) {
+  SCOPED_TRACE(layer_norm ? "critic layer norm" : "plain critics");
+  Sac<double> agent(smallConfig(13, layer_norm));
   std::mt19937_64 rng(14);
   enlargeLastLayers(agent, rng);
   const SacBatch<double> batch = randomBatch<double>(agent.config(), 6, rng);
@@ -254,6 +262,7 @@ TEST(SacGradient, CriticLossMatchesFiniteDifferences) {
     for (std::size_t k = 0; k < params->size(); ++k)
       EXPECT_LT(cemrl::nn::gradientError(analytic[k], numeric[k]), kGradTol) << "tensor " << k;
     EXPECT_GT(gradNorm(numeric), 1e-2);
+  }
   }
 }
 
@@ -392,12 +401,13 @@ TEST(SacUpdate, TwoThreadsGiveTheSameBitsAsOne) {
     int updates;
   };
   SacConfig small = smallConfig(31);
+  SacConfig small_norm = smallConfig(33, true);
   SacConfig cheetah;
   cheetah.obs_dim = 20;
   cheetah.latent_dim = 1;
   cheetah.action_dim = 6;
   cheetah.seed = 32;
-  for (const Shape& shape : {Shape{small, 16, 30}, Shape{cheetah, 256, 4}}) {
+  for (const Shape& shape : {Shape{small, 16, 30}, Shape{small_norm, 16, 30}, Shape{cheetah, 256, 4}}) {
     auto run = [&](int threads, std::vector<SacLosses>& losses) {
       SacConfig c = shape.config;
       c.threads = threads;
@@ -538,14 +548,17 @@ TEST(SacAct, DeterministicIsTanhOfPolicyMeanAndSamplesAreBounded) {
 // ------------------------------------------------------------------ no allocation
 
 TEST(SacNoAllocation, UpdateAndActAtConstantBatchSize) {
+  for (bool layer_norm : {false, true})
   for (int threads : {1, 2}) {
   SCOPED_TRACE(threads);
+  SCOPED_TRACE(layer_norm ? "critic layer norm" : "plain critics");
   // The CEMRL cheetah shape: obs 20, z 1, action 6, 3 x 300, batch 256, float.
   SacConfig c;
   c.obs_dim = 20;
   c.latent_dim = 1;
   c.action_dim = 6;
   c.threads = threads;
+  c.critic_layer_norm = layer_norm;
   Sac<float> agent(c);
   std::mt19937_64 rng(25);
   const SacBatch<float> batch = randomBatch<float>(c, 256, rng);
@@ -600,7 +613,7 @@ double meanFinalDistance(Policy&& policy, std::uint64_t seed, Index episodes) {
   return (x - goal).cwiseAbs().mean();
 }
 
-PointMassResult trainPointMass(std::uint64_t seed) {
+PointMassResult trainPointMass(std::uint64_t seed, bool critic_layer_norm = false) {
   const auto start = std::chrono::steady_clock::now();
   SacConfig c;
   c.obs_dim = 1;
@@ -610,6 +623,7 @@ PointMassResult trainPointMass(std::uint64_t seed) {
   c.gamma = 0.9;  // 15-step episodes: a short horizon suffices and learns faster
   c.policy_lr = c.q_lr = c.alpha_lr = 1e-3;
   c.seed = seed;
+  c.critic_layer_norm = critic_layer_norm;
   Sac<float> agent(c);
   std::mt19937_64 rng(seed * 1000 + 1);
 
@@ -682,11 +696,20 @@ TEST(SacLearning, PointMassReachesGoalGivenAsZ) {
   EXPECT_LT(r.trained, 0.25 * r.random);
 }
 
+TEST(SacLearning, PointMassWithLayerNormCriticsReachesGoal) {
+  const PointMassResult r = trainPointMass(1, true);
+  std::printf("point mass, critic layer norm: trained %.4f, random %.4f, %.1f s\n", r.trained,
+              r.random, r.seconds);
+  EXPECT_LT(r.trained, 0.05);
+  EXPECT_LT(r.trained, 0.25 * r.random);
+}
+
 // Flakiness check over seeds (run with --gtest_also_run_disabled_tests).
 TEST(SacLearning, DISABLED_PointMassManySeeds) {
+  for (bool layer_norm : {false, true})
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {
-    const PointMassResult r = trainPointMass(seed);
-    std::printf("seed %2llu: trained %.4f, random %.4f, %.1f s\n",
+    const PointMassResult r = trainPointMass(seed, layer_norm);
+    std::printf("%s seed %2llu: trained %.4f, random %.4f, %.1f s\n", layer_norm ? "norm" : "plain",
                 static_cast<unsigned long long>(seed), r.trained, r.random, r.seconds);
     EXPECT_LT(r.trained, 0.05) << seed;
     EXPECT_LT(r.trained, 0.25 * r.random) << seed;
