@@ -17,6 +17,7 @@
 // Usage: learning_bench [--rounds N] [--calls N] [--quick] [--only key,key,...]
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
@@ -117,7 +118,7 @@ double median(std::vector<double> v) {
 }
 
 double percentile(const std::vector<double>& sorted, double p) {
-  const std::size_t i = static_cast<std::size_t>(p * static_cast<double>(sorted.size() - 1) + 0.5);
+  const auto i = static_cast<std::size_t>(std::lround(p * static_cast<double>(sorted.size() - 1)));
   return sorted[std::min(i, sorted.size() - 1)];
 }
 
@@ -377,6 +378,16 @@ void benchPolicy(const Options& opt) {
   timeLatency("policy_act", opt, [&] { return sac.act(obs_z, true, rng)(0, 0); });
 }
 
+// A whole number for a flag, or exit naming it (atoi would read "2k" as 2 and "x" as 0).
+int intArgument(const char* flag, const char* text) {
+  char* end = nullptr;
+  const long v = std::strtol(text, &end, 10);
+  if (end == text || *end != '\0' || v < 0 || v > 1000000000L) {
+    std::fprintf(stderr, "learning_bench: %s needs a whole number, got '%s'\n", flag, text);
+    std::exit(2);
+  }
+  return static_cast<int>(v);
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -384,9 +395,9 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--rounds" && i + 1 < argc) {
-      opt.rounds = std::max(1, std::atoi(argv[++i]));
+      opt.rounds = std::max(1, intArgument("--rounds", argv[++i]));
     } else if (arg == "--calls" && i + 1 < argc) {
-      opt.calls = std::max(100, std::atoi(argv[++i]));
+      opt.calls = std::max(100, intArgument("--calls", argv[++i]));
     } else if (arg == "--only" && i + 1 < argc) {
       opt.only = argv[++i];
     } else if (arg == "--quick") {
