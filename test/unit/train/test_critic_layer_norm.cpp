@@ -19,9 +19,7 @@ namespace cemrl {
 namespace {
 
 std::string withCriticLayerNorm(const std::string& value) {
-  std::string text = kTinyConfig;
-  text.replace(text.find("sac: {"), 6, "sac: {critic_layer_norm: " + value + ", ");
-  return text;
+  return tinyConfigWith("sac", "critic_layer_norm: " + value);
 }
 
 TEST(CriticLayerNorm, ConfigKeyDefaultsToOffAndRejectsNonBooleans) {

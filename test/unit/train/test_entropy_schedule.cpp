@@ -16,11 +16,7 @@
 namespace cemrl {
 namespace {
 
-std::string withSac(const std::string& keys) {
-  std::string text = kTinyConfig;
-  text.replace(text.find("sac: {"), 6, "sac: {" + keys + ", ");
-  return text;
-}
+std::string withSac(const std::string& keys) { return tinyConfigWith("sac", keys); }
 
 TEST(EntropySchedule, HoldsThenAnnealsLinearlyThenHolds) {
   EntropySchedule s;

@@ -2,6 +2,8 @@
 // trainer and its switches start from it and append their own lines.
 #pragma once
 
+#include <string>
+
 namespace cemrl {
 
 inline const char* const kTinyConfig = R"(
@@ -15,5 +17,13 @@ sac: {hidden: [16, 16]}
 train: {epochs: 2, seed: 5, buffer_capacity: 1000, collect_episodes: 2, sac_steps: 20, sac_batch_size: 32}
 eval: {episodes: 1, episode_length: 30}
 )";
+
+// kTinyConfig with `keys` ("name: value, ...") added to its one-line `section: {...}`.
+inline std::string tinyConfigWith(const std::string& section, const std::string& keys) {
+  std::string text = kTinyConfig;
+  const std::string open = section + ": {";
+  text.replace(text.find(open), open.size(), open + keys + ", ");
+  return text;
+}
 
 }  // namespace cemrl
