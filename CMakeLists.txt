@@ -121,6 +121,10 @@ if(CATKIN_ENABLE_TESTING)
   if(TARGET train_test_pearl_mode)
     add_dependencies(train_test_pearl_mode cemrl_eval)
   endif()
+  # So does the select_model.sh test, through the script.
+  if(TARGET train_test_select_model)
+    add_dependencies(train_test_select_model cemrl_eval)
+  endif()
 
   # test/ros/<name>.test with a test/ros/<name>.cpp is a rostest driven by that gtest
   # node; a .test without one (hztest and the like) runs as it is.

@@ -6,7 +6,8 @@
 # EPISODES  per model, with the task fixed and with task changes inside episodes (50)
 # Prints one line per model (epoch, env steps, both mean returns, their mean, the file),
 # writes them to RUN_DIR/models/selection.txt and names the model with the highest mean
-# last.
+# last. CEMRL_EVAL names the cemrl_eval to run (default: the workspace's, $CEMRL_WS or
+# .ws).
 # The deterministic policy's return moves a lot from one epoch to the next (see
 # docs/results.md), so the last epoch is not always a good one to ship.
 set -euo pipefail
@@ -16,9 +17,10 @@ repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 ws=${CEMRL_WS:-$repo/.ws}
 run=${1:?usage: select_model.sh RUN_DIR [EPISODES]}
 episodes=${2:-50}
-eval_bin=$ws/devel/lib/cemrl_ros/cemrl_eval
+eval_bin=${CEMRL_EVAL:-$ws/devel/lib/cemrl_ros/cemrl_eval}
 [ -x "$eval_bin" ] || { echo "no $eval_bin: run scripts/cemrl.sh build first" >&2; exit 1; }
-models=$(find -H "$run/models" -maxdepth 1 -name 'model_*.ckpt' 2>/dev/null | sort -V)
+# `|| true`: without models/ find fails, and pipefail would end the script unexplained.
+models=$(find -H "$run/models" -maxdepth 1 -name 'model_*.ckpt' 2>/dev/null | sort -V || true)
 [ -n "$models" ] || { echo "no $run/models/model_*.ckpt: train with --keep-models-from" >&2; exit 1; }
 
 mean_return() {  # cemrl_eval's output -> its mean return
