@@ -1,10 +1,6 @@
 // The PEARL-style baseline (train.context_mode: pearl): config checks, contexts from the
 // same task's other episodes, the few-shot protocol without leaks, determinism, resume,
 // and the shipped config through the real trainer and cemrl_eval.
-#include <unistd.h>
-
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -16,6 +12,7 @@
 #include "cemrl/train/cemrl_trainer.h"
 #include "cemrl/train/few_shot_evaluator.h"
 #include "cemrl/train/pearl_context.h"
+#include "run_command.h"
 
 namespace cemrl {
 namespace {
@@ -306,19 +303,6 @@ TEST(PearlTrainer, ResumeContinuesExactlyWhereItStopped) {
   EXPECT_EQ(allWeights(resumed.model()), allWeights(straight.model()));
 }
 
-std::string run(const std::string& command, int& status) {
-  std::string out;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) {
-    status = -1;
-    return out;
-  }
-  std::array<char, 512> chunk;
-  while (fgets(chunk.data(), chunk.size(), pipe)) out += chunk.data();
-  status = pclose(pipe);
-  return out;
-}
-
 TEST(PearlTrainer, ShippedConfigTrainsOneEpochAndCemrlEvalReadsIt) {
   // The shipped config, shrunk to seconds: only sizes and counts change.
   YAML::Node root = YAML::LoadFile(packageDir() + "/config/cheetah_stationary_vel_pearl.yaml");
@@ -341,15 +325,11 @@ TEST(PearlTrainer, ShippedConfigTrainsOneEpochAndCemrlEvalReadsIt) {
   trainer.run();
   ASSERT_TRUE(std::filesystem::exists(dir + "/model.ckpt"));
 
-  // cemrl_eval is built next to this test (CMakeLists makes it a dependency).
-  std::array<char, 4096> self{};
-  ASSERT_GT(readlink("/proc/self/exe", self.data(), self.size() - 1), 0);
-  const std::string eval =
-      std::filesystem::path(self.data()).parent_path().string() + "/cemrl_eval";
+  const std::string eval = siblingProgram("cemrl_eval");
   ASSERT_TRUE(std::filesystem::exists(eval)) << eval;
   int status = 0;
   const std::string out =
-      run(eval + " --checkpoint " + dir + "/model.ckpt --episodes 1 --no-switch 2>&1", status);
+      runCommand(eval + " --checkpoint " + dir + "/model.ckpt --episodes 1 --no-switch 2>&1", status);
   EXPECT_EQ(status, 0) << out;
   EXPECT_NE(out.find("mean return"), std::string::npos) << out;
   EXPECT_NE(out.find("few-shot last episode"), std::string::npos) << out;

@@ -2,10 +2,7 @@
 // with the built cemrl_eval, writes its table and names the best line's file; without
 // kept models it stops with a message.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -15,33 +12,16 @@
 #include "cemrl/env/env_config.h"
 #include "cemrl/train/cemrl_config.h"
 #include "cemrl/train/cemrl_trainer.h"
+#include "run_command.h"
 #include "tiny_config.h"
 
 namespace cemrl {
 namespace {
 
-std::string run(const std::string& command, int& status) {
-  std::string out;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) {
-    status = -1;
-    return out;
-  }
-  std::array<char, 512> chunk;
-  while (fgets(chunk.data(), chunk.size(), pipe)) out += chunk.data();
-  status = pclose(pipe);
-  return out;
-}
-
-// cemrl_eval is built next to this test (CMakeLists makes it a dependency).
-std::string siblingEval() {
-  std::array<char, 4096> self{};
-  if (readlink("/proc/self/exe", self.data(), self.size() - 1) <= 0) return "";
-  return std::filesystem::path(self.data()).parent_path().string() + "/cemrl_eval";
-}
+std::string siblingEval() { return siblingProgram("cemrl_eval"); }
 
 std::string selectModel(const std::string& dir, int& status) {
-  return run("CEMRL_EVAL=" + siblingEval() + " " + packageDir() + "/scripts/select_model.sh " +
+  return runCommand("CEMRL_EVAL=" + siblingEval() + " " + packageDir() + "/scripts/select_model.sh " +
                  dir + " 2 2>&1",
              status);
 }
