@@ -56,7 +56,13 @@ sac:
   lr: 3.0e-4
   gamma: 0.99
   tau: 5.0e-3
-  # target_entropy: -6        # default: -action dimension
+  # SAC's target entropy from 0 to the released -6 (-action dimension) over 100k-180k env
+  # steps: ahead of -6 throughout at the end on both training seeds run (per-epoch mean
+  # over 150k-211k -43.2 / -97.5 against -67.5 / -110.9; behind over 100k-150k), and
+  # what weights/cheetah_stationary_vel was trained with (docs/results.md).
+  target_entropy: 0
+  target_entropy_final: -6
+  target_entropy_anneal_steps: [100000, 180000]
 train:
   epochs: 100
   seed: 0
