@@ -58,7 +58,7 @@ class Mlp {
   std::vector<Index> widths_;
   std::vector<Linear<Scalar>> linears_;
   std::vector<LayerNorm<Scalar>> norms_;  // empty, or norms_[i] between linears_[i] and relus_[i]
-  std::vector<ReLU<Scalar>> relus_;       // relus_[i] follows linears_[i]
+  std::vector<ReLU<Scalar>> relus_;       // relus_[i] follows linears_[i] (or norms_[i])
 };
 
 }  // namespace cemrl::nn
