@@ -139,8 +139,7 @@ TEST(SacBatchBuilder, BadSettingsAndSizesAreErrors) {
   EXPECT_THROW(builder.fill(buffer(), {0, 1, 2}, batch), std::invalid_argument);
   // The config key, its default and its range.
   EXPECT_EQ(CemrlConfig::fromText(kTinyConfig).train.n_step, 1);
-  std::string text = kTinyConfig;
-  text.replace(text.find("train: {"), 8, "train: {n_step: 3, ");
+  std::string text = tinyConfigWith("train", "n_step: 3");
   EXPECT_EQ(CemrlConfig::fromText(text).train.n_step, 3);
   text.replace(text.find("n_step: 3"), 9, "n_step: 0");
   EXPECT_THROW(CemrlConfig::fromText(text), std::invalid_argument);
@@ -151,12 +150,6 @@ std::vector<float> sacWeights(CemrlTrainer& trainer) {
   for (const auto& named : trainer.model().sac().namedParams()) {
     for (const auto& p : *named.second) out.insert(out.end(), p.value, p.value + p.size());
   }
-  return out;
-}
-
-std::string withTrain(const std::string& text, const std::string& keys) {
-  std::string out = text;
-  out.replace(out.find("train: {"), 8, "train: {" + keys + ", ");
   return out;
 }
 
@@ -172,7 +165,7 @@ std::vector<float> trainedWeights(const std::string& text, const std::string& na
 // Training with the train keys repeats to the bit with the seed and ends with other
 // weights than the tiny config's own: the setting reaches SAC's updates.
 void expectSeededAndEffective(const std::string& keys, const std::string& name) {
-  const std::string changed = withTrain(kTinyConfig, keys);
+  const std::string changed = tinyConfigWith("train", keys);
   const std::vector<float> plain = trainedWeights(kTinyConfig, "plain"),
                            a = trainedWeights(changed, name + "_a"),
                            b = trainedWeights(changed, name + "_b");
@@ -190,7 +183,7 @@ TEST(SacBatchBuilder, TheTrainerCentresRewardsOnTheBuffersMean) {
 }
 
 TEST(SacBatchBuilder, RewardCentringIsRefusedWhereEpisodesEndInTerminals) {
-  std::string hopper = withTrain(kTinyConfig, "reward_centering: true");
+  std::string hopper = tinyConfigWith("train", "reward_centering: true");
   hopper.replace(hopper.find("env:\n"), 5, "env:\n  robot: hopper\n");
   const std::string dir = testing::TempDir() + "cemrl_centring_hopper";
   try {
