@@ -139,4 +139,6 @@ if(CATKIN_ENABLE_TESTING)
       add_rostest(${launch})
     endif()
   endforeach()
+  # The results.sh test runs cemrl_eval and the demo's nodes through the script.
+  add_dependencies(results_script_rostest cemrl_eval sim_node inference_node policy_node)
 endif()

@@ -10,9 +10,9 @@
 # Writes into OUT_DIR: eval_{switch,fixed,env}.txt/.csv (cemrl_eval: eval.switching, no
 # change, the env's own trigger), eval_{switch,fixed}_more.txt (MORE_EPISODES),
 # learning_curve.png, {switch,fixed,env}_encoding.png + .txt (z against the true goal,
-# Spearman rho), and, from a bag recorded through the ROS graph in real time (45 s, task
-# switches by GRAPH_TRIGGER, default time), graph.bag, graph_velocity.png and
-# graph_belief.png.
+# Spearman rho), and, from a bag recorded through the ROS graph in real time
+# (GRAPH_SECONDS, default 45 s; task switches by GRAPH_TRIGGER, default time), graph.bag,
+# graph_velocity.png and graph_belief.png.
 set -euo pipefail
 export PATH=/usr/bin:/bin:/usr/sbin:/sbin:${PATH}
 export ROS_HOSTNAME=${ROS_HOSTNAME:-localhost}
@@ -26,6 +26,8 @@ episodes=${4:-10}
 # GRAPH_TRIGGER: the trigger of the ROS-graph run (time: changes every few seconds; empty:
 # the config's own, e.g. the landmarks of cheetah-continual-dir).
 graph_trigger=${GRAPH_TRIGGER-time}
+graph_seconds=${GRAPH_SECONDS:-45}
+[[ "$graph_seconds" =~ ^[1-9][0-9]*$ ]] || { echo "GRAPH_SECONDS must be a whole number of seconds, got '$graph_seconds'" >&2; exit 1; }
 mkdir -p "$out"
 out=$(realpath "$out")
 bin=$ws/devel/lib/cemrl_ros
@@ -71,12 +73,12 @@ rm -f "$out/graph.bag"
 # The run's own env section (task family, observation layout) for the sim.
 run_config=
 [ -f "$run/config.yaml" ] && run_config=$run/config.yaml
-timeout -s INT 50 roslaunch cemrl_ros cheetah_nonstationary.launch \
+timeout -s INT $((graph_seconds + 5)) roslaunch cemrl_ros cheetah_nonstationary.launch \
   checkpoint:="$run/model.ckpt" ${run_config:+config:="$run_config"} status_period:=5 \
   trigger:="$graph_trigger" >"$out/graph_launch.log" 2>&1 &
 launch=$!
 sleep 3
-timeout -s INT 45 rosbag record -O "$out/graph.bag" transition belief >/dev/null 2>&1 || true
+timeout -s INT "$graph_seconds" rosbag record -O "$out/graph.bag" transition belief >/dev/null 2>&1 || true
 kill -INT "$launch" 2>/dev/null || true
 wait "$launch" 2>/dev/null || true
 python3 "$repo/scripts/plot_bag.py" "$out/graph.bag" --out-prefix "$out/graph"
