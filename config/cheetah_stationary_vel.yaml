@@ -64,7 +64,8 @@ sac:
   target_entropy_final: -6
   target_entropy_anneal_steps: [100000, 180000]
 train:
-  epochs: 100
+  epochs: 157                 # 502.4k env steps, 2 h 36 min on 2 cores; the shipped model is
+                              # epoch 149, picked on the training tasks (select_model.sh)
   seed: 0
   threads: 2                  # SAC and ELBO updates: 1 or 2 threads, the same result
   buffer_capacity: 1000000

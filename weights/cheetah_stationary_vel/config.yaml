@@ -46,7 +46,7 @@ sac:
   target_entropy_final: -6
   target_entropy_anneal_steps: [100000, 180000]
 train:
-  epochs: 66
+  epochs: 157
   seed: 0
   threads: 2
   buffer_capacity: 1000000
