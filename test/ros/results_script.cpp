@@ -1,8 +1,5 @@
 // scripts/results.sh on a model trained here: every number file, every plot and a bag
 // recorded through the node graph (the demo launch file against rostest's master).
-#include <unistd.h>
-
-#include <array>
 #include <cstddef>
 #include <filesystem>
 #include <fstream>
@@ -53,9 +50,11 @@ std::string read(const fs::path& path) {
 
 // The catkin workspace of this binary: <ws>/devel/lib/cemrl_ros/<this test>.
 fs::path workspace() {
-  std::array<char, 4096> self{};
-  if (readlink("/proc/self/exe", self.data(), self.size() - 1) <= 0) return {};
-  return fs::path(self.data()).parent_path().parent_path().parent_path().parent_path();
+  return fs::path(cemrl::siblingProgram("cemrl_eval"))
+      .parent_path()
+      .parent_path()
+      .parent_path()
+      .parent_path();
 }
 
 // Messages on `topic`, named with or without the leading slash (rosbag record keeps
