@@ -8,7 +8,6 @@
 #include <vector>
 
 #include <gtest/gtest.h>
-#include <ros/ros.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
 
@@ -109,8 +108,9 @@ TEST(ResultsScript, WritesEveryNumberPlotAndTheGraphBag) {
 
 }  // namespace
 
+// No ros::init: the test talks to the graph only through the script's roslaunch and
+// rosbag, which read rostest's master from the environment.
 int main(int argc, char** argv) {
   testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "results_script_test", ros::init_options::NoSigintHandler);
   return RUN_ALL_TESTS();
 }
