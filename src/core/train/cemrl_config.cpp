@@ -119,7 +119,14 @@ CemrlConfig CemrlConfig::fromYaml(const YAML::Node& root) {
   ConfigReader sac(top.child("sac"), "sac");
   std::vector<int> sac_hidden = widths(sac, "hidden", {300, 300, 300});
   c.sac.hidden_sizes.assign(sac_hidden.begin(), sac_hidden.end());
-  c.sac.policy_lr = c.sac.q_lr = c.sac.alpha_lr = sac.get("lr", 3e-4);
+  // One rate for actor, critics and temperature (released), each overridable.
+  const double sac_lr = sac.get("lr", 3e-4);
+  c.sac.policy_lr = sac.get("policy_lr", sac_lr);
+  c.sac.q_lr = sac.get("q_lr", sac_lr);
+  c.sac.alpha_lr = sac.get("alpha_lr", sac_lr);
+  for (double lr : {c.sac.policy_lr, c.sac.q_lr, c.sac.alpha_lr})
+    require(lr > 0 && std::isfinite(lr),
+            "sac: lr, policy_lr, q_lr and alpha_lr must be finite and > 0");
   c.sac.gamma = sac.get("gamma", c.sac.gamma);
   c.sac.tau = sac.get("tau", c.sac.tau);
   if (sac.child("target_entropy") && !sac.child("target_entropy").IsNull()) {

@@ -5,11 +5,12 @@
 
 #include "cemrl/nn/random.h"
 #include "cemrl/nn/sgemm_avx512_kernel.h"
+#include "cemrl/nn/sgemm_blocked.h"
 
 // The AVX-512 kernel's tiles, tails, masks and blocking, run on lanes emulated in plain
-// C++ with the instructions' semantics: our CI machines have AVX2 only, and an AVX-512
-// build uses this very template with the intrinsics (sgemm_blocked.cpp). What it cannot
-// show: the speed, and the intrinsics themselves.
+// C++ with the instructions' semantics, so that they run on AVX2 machines too: an AVX-512
+// build uses this very template with the intrinsics (sgemm_blocked.cpp). On an AVX-512
+// machine the last test checks the intrinsics against the emulation, bit for bit.
 
 #if defined(__AVX2__) && defined(__FMA__)
 
@@ -74,9 +75,8 @@ constexpr Index kBorder = 3;
 void product(Matrix<float>& c_outer, Index m, const Matrix<float>& a, bool ta,
              const Matrix<float>& b, bool tb, bool accumulate) {
   const Index k = ta ? a.rows() : a.cols(), n = tb ? b.rows() : b.cols();
-  sgemm::blockedProduct<Kernel>(m, n, k, a.data(), a.outerStride(), ta, b.data(),
-                                b.outerStride(), tb, c_outer.data(), c_outer.outerStride(),
-                                accumulate);
+  sgemm::blockedProduct<Kernel>(m, n, k, a.data(), a.outerStride(), ta, b.data(), b.outerStride(),
+                                tb, c_outer.data(), c_outer.outerStride(), accumulate);
 }
 
 // All four transpose combinations, accumulate and assign, against Eigen's product; the
@@ -138,6 +138,37 @@ TEST(Avx512Kernel, OneColumnHasItsBitsInTheWindowsProduct) {
         }
       }
 }
+
+#if defined(__AVX512F__)
+// On an AVX-512 machine: the intrinsics give the emulation's bits, so every check above
+// holds for the products the build runs; and sgemmBlocked is this kernel.
+TEST(Avx512Kernel, IntrinsicsGiveTheEmulationsBits) {
+  ASSERT_STREQ(sgemmKernelName(), "avx512");
+  using Hardware = sgemm::Avx512Kernel<sgemm::Avx512Lanes>;
+  std::mt19937_64 rng(11);
+  for (Index m : {1, 15, 17, 32, 33, 129, 300})
+    for (Index n : {1, 2, 12, 13, 25})
+      for (Index k : {1, 7, 256, 257, 470})
+        for (int ta = 0; ta < 2; ++ta)
+          for (int tb = 0; tb < 2; ++tb) {
+            const Matrix<float> a = ta ? randn(k, m, rng) : randn(m, k, rng);
+            const Matrix<float> b = tb ? randn(n, k, rng) : randn(k, n, rng);
+            const Matrix<float> c0 = randn(m + kBorder, n, rng);
+            for (bool accumulate : {true, false}) {
+              Matrix<float> emulated = c0, hardware = c0, built = c0;
+              product(emulated, m, a, ta, b, tb, accumulate);
+              sgemm::blockedProduct<Hardware>(m, n, k, a.data(), a.outerStride(), ta, b.data(),
+                                              b.outerStride(), tb, hardware.data(),
+                                              hardware.outerStride(), accumulate);
+              sgemmBlocked(m, n, k, a.data(), a.outerStride(), ta, b.data(), b.outerStride(), tb,
+                           built.data(), built.outerStride(), accumulate);
+              ASSERT_TRUE(hardware == emulated) << m << "x" << n << "x" << k << " ta " << ta
+                                                << " tb " << tb << " acc " << accumulate;
+              ASSERT_TRUE(built == emulated) << m << "x" << n << "x" << k;
+            }
+          }
+}
+#endif
 
 #else
 
