@@ -66,7 +66,9 @@ struct Options {
 // One core's float FMA peak for the widest vectors this build uses, measured: independent
 // accumulators (more than FMA latency x FMA ports), about 0.3 s. The % of peak printed by
 // run_learning_bench.sh is against this, so it holds on whatever CPU runs the bench.
-double measuredPeakGflops() {
+// Not inlined: inside main, GCC 12 stored all 24 accumulators to the stack every
+// iteration, which held Zen 5 to a third of its peak (77.7 of 230 GFLOP/s).
+__attribute__((noinline)) double measuredPeakGflops() {
 #if defined(__AVX512F__)
   using V = __m512;
   constexpr int kLanes = 16, kAcc = 24;  // of 32 registers
