@@ -51,12 +51,25 @@ constexpr Shape kShapes[] = {
     {"belief tick T=10, 200x200", 200, 10, 200, false, false},
     {"belief tick T=32, 200x200", 200, 32, 200, false, false},
     {"encoder head 200->6, 2560 cols", 6, 2560, 200, false, false},
+    {"encoder head weight grad 6x200", 6, 200, 2560, false, true},
+    {"SAC policy head 300->12, batch 256", 12, 256, 300, false, false},
+    {"SAC policy head weight grad 12x300", 12, 300, 256, false, true},
 };
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  const int repeats = argc > 1 ? std::max(1, std::atoi(argv[1])) : 200;
+  int repeats = 200;
+  if (argc > 1) {
+    char* end = nullptr;
+    const long parsed = std::strtol(argv[1], &end, 10);
+    if (end == argv[1] || *end != '\0' || parsed < 1 || parsed > 1000000) {
+      std::fprintf(stderr, "usage: %s [repeats]   (repeats: 1 to 1000000, got '%s')\n", argv[0],
+                   argv[1]);
+      return 2;
+    }
+    repeats = static_cast<int>(parsed);
+  }
   const char* kernel = cemrl::nn::sgemmKernelName();
   std::printf("our float kernel: %s\n", kernel ? kernel : "none in this build (Eigen's only)");
   std::printf("%-38s %10s %10s %10s %7s\n", "product (m x n x k)", "ours", "Eigen", "gemm",

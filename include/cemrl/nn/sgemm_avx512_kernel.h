@@ -33,9 +33,14 @@ struct Avx512Kernel {
   static constexpr Index kKc = 256;   // depth of a block (B micro-panel 12 KiB, L1)
   static constexpr Index kMc = 128;   // rows of the packed A block (128 KiB, L2)
   static constexpr Index kNc = 2040;  // columns of the packed B block (a multiple of kNr)
-  // Smallest products worth packing (below: Eigen's product); measured on Zen 5 with every
-  // shape through this kernel, so no limit.
-  static constexpr Index kMinRows = 1, kMinCols = 1;
+  // Smallest products worth packing (below: Eigen's product), measured on Zen 5
+  // (bench/gemm_bench): under 6 rows Eigen's is faster (0.5-0.6x at 2 rows); a layer's
+  // forward product (neither operand transposed) wastes most of the 32-row tile on a
+  // head's 2-24 rows, 0.2-0.86x Eigen's, where its weight gradient (B transposed, the
+  // depth a batch) still wins from 6 rows on (1.0-1.45x). No column limit: 0.6x at 2-4
+  // columns, but a belief window's hidden products must take this kernel to give the
+  // incremental tick the whole window's bits (nn::gemmColumnsAsIn).
+  static constexpr Index kMinRows = 6, kMinForwardRows = 32, kMinCols = 1;
   static constexpr Index kDirectBelowCols = 0, kMinDirectCols = 1;  // A always packed
 
   static Mask16 rowMask(Index rows) {

@@ -8,8 +8,9 @@ namespace cemrl::nn {
 // (AVX2 + FMA), or nullptr (neither: gemm<float> then uses Eigen's product).
 const char* sgemmKernelName();
 inline bool haveSgemmKernel() { return sgemmKernelName() != nullptr; }
-// Whether an m x n x k product is faster on our kernel than on Eigen's (false without one).
-bool sgemmKernelPays(Index m, Index n, Index k, bool transpose_a);
+// Whether an m x n x k product op(A) op(B) is faster on our kernel than on Eigen's
+// (false without one).
+bool sgemmKernelPays(Index m, Index n, Index k, bool transpose_a, bool transpose_b);
 
 // C += op(A) * op(B), or C = with accumulate false (C is then only written); all
 // column-major: C is m x n (leading dimension ldc), op(A) m x k, op(B) k x n, op(X) =

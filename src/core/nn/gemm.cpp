@@ -63,7 +63,7 @@ void gemm(Matrix<Scalar>& c, const ConstRef<Scalar>& a, bool transpose_a,
     return;
   }
   if constexpr (std::is_same_v<Scalar, float>) {
-    if (sgemmKernelPays(m, n, k, transpose_a)) {
+    if (sgemmKernelPays(m, n, k, transpose_a, transpose_b)) {
       sgemmBlocked(m, n, k, a.data(), a.outerStride(), transpose_a, b.data(), b.outerStride(),
                    transpose_b, c.data(), c.outerStride(), accumulate);
       return;
@@ -85,7 +85,7 @@ void gemmColumnsAsIn(Matrix<Scalar>& c, const ConstRef<Scalar>& a, const ConstRe
   if constexpr (std::is_same_v<Scalar, float>) {
     // gemm's routing for the reference shape (it sends one column to Eigen's gemv).
     if (n > 0 && !eigenDirect(m, reference_cols, k) &&
-        sgemmKernelPays(m, reference_cols, k, false)) {
+        sgemmKernelPays(m, reference_cols, k, false, false)) {
       if (b.rows() != k || c.rows() != m || c.cols() != n)
         throwShape("gemmColumnsAsIn", "cannot multiply " + shapeString(m, k) + " by " +
                                           shapeString(b.rows(), n) + " into " +

@@ -35,7 +35,7 @@ struct Kernel {
   static constexpr Index kNc = 2040;  // a multiple of kNr
   // Below these, packing costs more than the tile gains (Zen 2, 200-wide layers: 0.6x
   // Eigen at 10 columns, 0.8x at 32, even at 64; a 6-row head 0.7x), so Eigen's product.
-  static constexpr Index kMinRows = 16, kMinCols = 64;
+  static constexpr Index kMinRows = 16, kMinForwardRows = 16, kMinCols = 64;
   // Below this many columns op(A) = A is read in place, not packed (its columns hold a
   // tile's rows contiguously): packing a 200 x 200 weight matrix cost more than
   // multiplying it by a belief tick's 10 columns, and even at 128-256 columns the packed
@@ -151,8 +151,9 @@ struct Kernel {
 
 const char* sgemmKernelName() { return Kernel::kName; }
 
-bool sgemmKernelPays(Index m, Index n, Index, bool transpose_a) {
-  if (m < Kernel::kMinRows) return false;
+bool sgemmKernelPays(Index m, Index n, Index, bool transpose_a, bool transpose_b) {
+  const bool forward = !transpose_a && !transpose_b;
+  if (m < (forward ? Kernel::kMinForwardRows : Kernel::kMinRows)) return false;
   if (!transpose_a && n < Kernel::kDirectBelowCols) return n >= Kernel::kMinDirectCols;
   return n >= Kernel::kMinCols;
 }
@@ -168,7 +169,7 @@ void sgemmBlocked(Index m, Index n, Index k, const float* a, Index lda, bool tra
 
 const char* sgemmKernelName() { return nullptr; }
 
-bool sgemmKernelPays(Index, Index, Index, bool) { return false; }
+bool sgemmKernelPays(Index, Index, Index, bool, bool) { return false; }
 
 void sgemmBlocked(Index, Index, Index, const float*, Index, bool, const float*, Index, bool,
                   float*, Index, bool) {

@@ -8,6 +8,8 @@
 #include <limits>
 #include <random>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 #include "cemrl/data/context_window.h"
 #include "cemrl/data/normalizer.h"
@@ -42,8 +44,7 @@ Belief wholeWindowBelief(GmmEncoder<float>& encoder, const Normalizer& normalize
   return b;
 }
 
-// Bit for bit where every hidden product runs on our float kernel (widths >= 16 there),
-// else to float rounding.
+// Bit for bit where every hidden product runs on our float kernel, else to float rounding.
 void expectSameBelief(const Belief& got, const Belief& want, bool exact, int tick) {
   ASSERT_EQ(got.context_length, want.context_length) << "tick " << tick;
   ASSERT_EQ(got.most_likely_class, want.most_likely_class) << "tick " << tick;
@@ -117,12 +118,31 @@ void checkAgainstWholeWindow(int T, std::vector<int> hidden, bool exact) {
   expectSameBelief(inference.infer(), once, true, tick);
 }
 
+// Whether the window's hidden products (width x T x the layer's input) all run on our
+// kernel, as gemm routes them; with T = 1 the window and the tick both take Eigen's
+// matrix-vector product, the same sums.
+bool exactOnThisBuild(int T, const std::vector<int>& hidden) {
+  if (!nn::haveSgemmKernel()) return false;
+  if (T == 1) return true;
+  int input = 2 * kObs + kAction + 1;
+  for (int width : hidden) {
+    if (!nn::sgemmKernelPays(width, T, input, false, false)) return false;
+    input = width;
+  }
+  return true;
+}
+
 TEST(TaskInference, NewTransitionsOnlyGiveTheWholeWindowsBelief) {
-  // Hidden widths of 16 or more run on our kernel where the build has one (AVX2 or
-  // AVX-512): then bit for bit.
-  checkAgainstWholeWindow(10, {40, 24, 32}, nn::haveSgemmKernel());
-  checkAgainstWholeWindow(32, {48, 40}, nn::haveSgemmKernel());
-  checkAgainstWholeWindow(1, {24, 24}, nn::haveSgemmKernel());
+  // Widths of 32 or more run on our kernel where the build has one (AVX2: from 16 rows,
+  // AVX-512: from 32); 24 only on AVX2's.
+  for (const auto& [T, hidden] : std::vector<std::pair<int, std::vector<int>>>{
+           {10, {40, 24, 32}}, {10, {40, 48, 32}}, {32, {48, 40}}, {1, {24, 24}}}) {
+    checkAgainstWholeWindow(T, hidden, exactOnThisBuild(T, hidden));
+  }
+  if (nn::haveSgemmKernel()) {
+    EXPECT_TRUE(exactOnThisBuild(10, {40, 48, 32}));
+    EXPECT_TRUE(exactOnThisBuild(10, {200, 200, 200}));  // the shipped encoders
+  }
   // Deeper than one of our kernel's depth blocks (256): a matrix-vector product would
   // sum in another order here.
   checkAgainstWholeWindow(10, {300, 470}, nn::haveSgemmKernel());
