@@ -54,11 +54,6 @@ reconstruction:
 sac:
   hidden: [300, 300, 300]
   lr: 3.0e-4
-  # The critics at 1e-3 (the policy and the temperature at lr): ahead of 3e-4 over the
-  # first 100k on three training seeds, and on the two run on ahead to 317k and level or
-  # ahead to 502k (docs/runs/cheetah_stationary_vel_critic_lr_502k). weights/
-  # cheetah_stationary_vel was trained at 3e-4 (its config.yaml).
-  q_lr: 1.0e-3
   gamma: 0.99
   tau: 5.0e-3
   # SAC's target entropy from 0 to the released -6 (-action dimension) over 100k-180k env

@@ -4,8 +4,7 @@
 # few-shot evaluation (PEARL's: 3 episodes of 200 steps per test task, the posterior of
 # each from the earlier ones, the last one reported). What stays ours: the encoder is
 # trained by the decoder's ELBO, not through the critic's Bellman error as in PEARL.
-# Everything else as cheetah_stationary_vel.yaml, but for the critics' learning rate (3e-4
-# here, as in the comparison's runs; 1e-3 there since).
+# Everything else as cheetah_stationary_vel.yaml.
 env:
   robot: half_cheetah
   episode_length: 200
