@@ -9,7 +9,7 @@
 #include "cemrl/model/decoder.h"
 #include "cemrl/model/gmm_encoder.h"
 #include "cemrl/model/sac.h"
-#include "cemrl/train/entropy_schedule.h"
+#include "cemrl/train/step_schedule.h"
 #include "cemrl/train/latent_ablation.h"
 #include "cemrl/train/reconstruction_trainer.h"
 
@@ -78,7 +78,8 @@ struct CemrlConfig {
   DecoderConfig decoder;
   ReconstructionConfig reconstruction;
   SacConfig sac;
-  EntropySchedule entropy_schedule;  // sac.target_entropy_final, _anneal_steps
+  StepSchedule entropy_schedule;  // sac.target_entropy_final, _anneal_steps
+  StepSchedule q_lr_schedule;     // sac.q_lr_final, _anneal_steps: both critics
   TrainLoopConfig train;
   EvalConfig eval;
   // The policy's view of z in collection, SAC updates and evaluation (paper 7.2).

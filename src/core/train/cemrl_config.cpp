@@ -42,6 +42,26 @@ void require(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument("config: " + what);
 }
 
+// sac.<name>_final with sac.<name>_anneal_steps: [start, end] (env steps), both or neither.
+StepSchedule readSchedule(ConfigReader& sac, const std::string& name, bool positive) {
+  StepSchedule schedule;
+  const std::string final_key = name + "_final", steps_key = name + "_anneal_steps";
+  if (sac.child(final_key) && !sac.child(final_key).IsNull()) {
+    schedule.final = sac.get(final_key, 0.0);
+    const std::vector<double> steps = sac.get(steps_key, std::vector<double>{});
+    require(std::isfinite(*schedule.final) && (!positive || *schedule.final > 0),
+            "sac." + final_key + (positive ? " must be finite and > 0" : " must be finite"));
+    require(steps.size() == 2 && steps[0] >= 0 && steps[1] >= steps[0] && steps[1] < 1e15,
+            "sac." + final_key + " needs sac." + steps_key +
+                ": [start, end], env steps with 0 <= start <= end");
+    schedule.start_step = static_cast<uint64_t>(steps[0]);
+    schedule.end_step = static_cast<uint64_t>(steps[1]);
+  } else {
+    require(!sac.child(steps_key), "sac." + steps_key + " without sac." + final_key);
+  }
+  return schedule;
+}
+
 }  // namespace
 
 std::string toString(ContextMode mode) { return mode == ContextMode::Pearl ? "pearl" : "cemrl"; }
@@ -134,20 +154,8 @@ CemrlConfig CemrlConfig::fromYaml(const YAML::Node& root) {
   }
   c.sac.initial_log_alpha = sac.get("initial_log_alpha", c.sac.initial_log_alpha);
   c.sac.critic_layer_norm = sac.get("critic_layer_norm", c.sac.critic_layer_norm);
-  if (sac.child("target_entropy_final") && !sac.child("target_entropy_final").IsNull()) {
-    auto& schedule = c.entropy_schedule;
-    schedule.final = sac.get("target_entropy_final", 0.0);
-    const std::vector<double> steps = sac.get("target_entropy_anneal_steps", std::vector<double>{});
-    require(std::isfinite(*schedule.final), "sac.target_entropy_final must be finite");
-    require(steps.size() == 2 && steps[0] >= 0 && steps[1] >= steps[0] && steps[1] < 1e15,
-            "sac.target_entropy_final needs sac.target_entropy_anneal_steps: [start, end], "
-            "env steps with 0 <= start <= end");
-    schedule.start_step = static_cast<uint64_t>(steps[0]);
-    schedule.end_step = static_cast<uint64_t>(steps[1]);
-  } else {
-    require(!sac.child("target_entropy_anneal_steps"),
-            "sac.target_entropy_anneal_steps without sac.target_entropy_final");
-  }
+  c.entropy_schedule = readSchedule(sac, "target_entropy", false);
+  c.q_lr_schedule = readSchedule(sac, "q_lr", true);
   sac.finish();
   c.sac.obs_dim = obs;
   c.sac.action_dim = act;

@@ -173,6 +173,12 @@ SacLosses CemrlTrainer::trainSac(int steps) {
     model_->sac().setTargetEntropy(static_cast<float>(
         config_.entropy_schedule.at(config_.sac.initialTargetEntropy(), model_->env_steps)));
   }
+  if (config_.q_lr_schedule.active()) {
+    // Adam keeps no rate in the checkpoint: set from the steps, a resumed run repeats it.
+    const double q_lr = config_.q_lr_schedule.at(config_.sac.q_lr, model_->env_steps);
+    model_->sac().q1Optimizer().setLearningRate(q_lr);
+    model_->sac().q2Optimizer().setLearningRate(q_lr);
+  }
   for (int i = 0; i < steps; ++i) {
     buffer_->sample(B, rng_, slots_);
     batch_builder_.fill(*buffer_, slots_, batch_);
@@ -279,9 +285,10 @@ void CemrlTrainer::appendCsv(const EpochLog& log) {
            "eval_velocity_error_switch,eval_settle_ticks_switch,eval_settled_fraction_switch,"
            "eval_velocity_error_fixed,elbo_loss,elbo_validation,state_loss,reward_loss,kl_z,"
            "kl_y,recon_steps,q1_loss,q2_loss,policy_loss,alpha,log_pi";
-    // Pearl and scheduled-entropy runs only: plain runs keep the columns they always had.
+    // Pearl and scheduled runs only: plain runs keep the columns they always had.
     if (pearl()) out << ",eval_return_few_shot";
     if (config_.entropy_schedule.active()) out << ",target_entropy";
+    if (config_.q_lr_schedule.active()) out << ",q_lr";
     out << '\n';
   }
   const auto& r = log.reconstruction;
@@ -297,6 +304,8 @@ void CemrlTrainer::appendCsv(const EpochLog& log) {
       << ',' << s.policy_loss << ',' << s.alpha << ',' << s.log_pi_mean;
   if (pearl()) out << ',' << ev(log.eval_few_shot.final_return);
   if (config_.entropy_schedule.active()) out << ',' << model_->sac().targetEntropy();
+  if (config_.q_lr_schedule.active())
+    out << ',' << model_->sac().q1Optimizer().learningRate();
   out << '\n';
 }
 

@@ -1,8 +1,8 @@
-#include "cemrl/train/entropy_schedule.h"
+#include "cemrl/train/step_schedule.h"
 
 namespace cemrl {
 
-double EntropySchedule::at(double initial, uint64_t env_steps) const {
+double StepSchedule::at(double initial, uint64_t env_steps) const {
   if (!final || env_steps <= start_step) return initial;
   if (env_steps >= end_step) return *final;
   const double progress = static_cast<double>(env_steps - start_step) /

@@ -1,0 +1,138 @@
+// Settings scheduled over env steps: SAC's target entropy (sac.target_entropy_final,
+// sac.target_entropy_anneal_steps) and the critics' learning rate (sac.q_lr_final,
+// sac.q_lr_anneal_steps). The schedule's values, its config keys, and that the trainer
+// sets what its updates use from the steps collected.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+
+#include "cemrl/train/cemrl_config.h"
+#include "cemrl/train/cemrl_trainer.h"
+#include "cemrl/train/step_schedule.h"
+#include "tiny_config.h"
+
+namespace cemrl {
+namespace {
+
+std::string withSac(const std::string& keys) { return tinyConfigWith("sac", keys); }
+
+TEST(StepSchedule, HoldsThenAnnealsLinearlyThenHolds) {
+  StepSchedule s;
+  s.final = -6.0;
+  s.start_step = 1000;
+  s.end_step = 3000;
+  EXPECT_DOUBLE_EQ(s.at(0.0, 0), 0.0);
+  EXPECT_DOUBLE_EQ(s.at(0.0, 1000), 0.0);
+  EXPECT_DOUBLE_EQ(s.at(0.0, 1500), -1.5);
+  EXPECT_DOUBLE_EQ(s.at(0.0, 2000), -3.0);
+  EXPECT_DOUBLE_EQ(s.at(0.0, 3000), -6.0);
+  EXPECT_DOUBLE_EQ(s.at(0.0, 1000000), -6.0);
+  // start == end: a step at that point, no division by zero.
+  s.end_step = 1000;
+  EXPECT_DOUBLE_EQ(s.at(2.0, 999), 2.0);
+  EXPECT_DOUBLE_EQ(s.at(2.0, 1001), -6.0);
+  // Without a final value the target never moves.
+  EXPECT_DOUBLE_EQ(StepSchedule{}.at(-3.0, 1000000), -3.0);
+}
+
+TEST(StepSchedule, EntropyConfigKeysAndTheirErrors) {
+  EXPECT_FALSE(CemrlConfig::fromText(kTinyConfig).entropy_schedule.active());
+  const CemrlConfig c = CemrlConfig::fromText(withSac(
+      "target_entropy: 0, target_entropy_final: -6, target_entropy_anneal_steps: [60000, 140000]"));
+  ASSERT_TRUE(c.entropy_schedule.active());
+  EXPECT_DOUBLE_EQ(*c.entropy_schedule.final, -6.0);
+  EXPECT_EQ(c.entropy_schedule.start_step, 60000u);
+  EXPECT_EQ(c.entropy_schedule.end_step, 140000u);
+  for (const char* bad : {"target_entropy_final: -6",  // no steps
+                          "target_entropy_final: -6, target_entropy_anneal_steps: [100]",
+                          "target_entropy_final: -6, target_entropy_anneal_steps: [200, 100]",
+                          "target_entropy_final: -6, target_entropy_anneal_steps: [-5, 100]",
+                          "target_entropy_final: .nan, target_entropy_anneal_steps: [0, 100]",
+                          "target_entropy_anneal_steps: [0, 100]"}) {  // no final value
+    try {
+      CemrlConfig::fromText(withSac(bad));
+      ADD_FAILURE() << "accepted: " << bad;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("target_entropy_"), std::string::npos) << e.what();
+    }
+  }
+}
+
+// The tiny run collects 2 episodes of 40 steps per epoch: 80 steps before epoch 1's updates,
+// 160 before epoch 2's.
+TEST(StepSchedule, TheTrainerUpdatesOnTheScheduledTarget) {
+  const std::string dir = testing::TempDir() + "cemrl_entropy_schedule";
+  std::filesystem::remove_all(dir);
+  CemrlTrainer trainer(
+      CemrlConfig::fromText(withSac("target_entropy: 1, target_entropy_final: -3, "
+                                    "target_entropy_anneal_steps: [0, 320]")),
+      dir);
+  trainer.run();
+  EXPECT_FLOAT_EQ(trainer.model().sac().targetEntropy(), -1.0f);  // 1 + 160/320 * (-4)
+  // The log shows each epoch's target, in its own column.
+  std::ifstream csv(dir + "/progress.csv");
+  std::string header, first, second;
+  std::getline(csv, header);
+  std::getline(csv, first);
+  std::getline(csv, second);
+  EXPECT_EQ(header.substr(header.rfind(',') + 1), "target_entropy");
+  EXPECT_EQ(first.substr(first.rfind(',') + 1), "0");    // 1 + 80/320 * (-4)
+  EXPECT_EQ(second.substr(second.rfind(',') + 1), "-1");
+}
+
+TEST(StepSchedule, CriticLearningRateConfigKeysAndTheirErrors) {
+  const CemrlConfig plain = CemrlConfig::fromText(kTinyConfig);
+  EXPECT_FALSE(plain.q_lr_schedule.active());
+  const CemrlConfig c = CemrlConfig::fromText(
+      withSac("q_lr: 1.0e-3, q_lr_final: 3.0e-4, q_lr_anneal_steps: [100000, 150000]"));
+  ASSERT_TRUE(c.q_lr_schedule.active());
+  EXPECT_FALSE(c.entropy_schedule.active());
+  EXPECT_DOUBLE_EQ(*c.q_lr_schedule.final, 3e-4);
+  EXPECT_EQ(c.q_lr_schedule.start_step, 100000u);
+  EXPECT_EQ(c.q_lr_schedule.end_step, 150000u);
+  EXPECT_DOUBLE_EQ(c.q_lr_schedule.at(c.sac.q_lr, 125000), 6.5e-4);
+  for (const char* bad : {"q_lr_final: 3.0e-4",  // no steps
+                          "q_lr_final: 0, q_lr_anneal_steps: [0, 100]",
+                          "q_lr_final: -1.0e-4, q_lr_anneal_steps: [0, 100]",
+                          "q_lr_final: .inf, q_lr_anneal_steps: [0, 100]",
+                          "q_lr_final: 3.0e-4, q_lr_anneal_steps: [200, 100]",
+                          "q_lr_anneal_steps: [0, 100]"}) {  // no final value
+    try {
+      CemrlConfig::fromText(withSac(bad));
+      ADD_FAILURE() << "accepted: " << bad;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("q_lr_"), std::string::npos) << e.what();
+    }
+  }
+}
+
+// Both critics take the scheduled rate, the actor and the temperature keep theirs, and
+// the log shows the rate each epoch's updates used.
+TEST(StepSchedule, TheTrainerUpdatesTheCriticsAtTheScheduledRate) {
+  const std::string dir = testing::TempDir() + "cemrl_q_lr_schedule";
+  std::filesystem::remove_all(dir);
+  CemrlTrainer trainer(
+      CemrlConfig::fromText(withSac("lr: 2.0e-4, q_lr: 1.0e-3, q_lr_final: 5.0e-4, "
+                                    "q_lr_anneal_steps: [80, 240]")),
+      dir);
+  trainer.run();
+  auto& sac = trainer.model().sac();
+  EXPECT_DOUBLE_EQ(sac.q1Optimizer().learningRate(), 1e-3 + 80.0 / 160.0 * (5e-4 - 1e-3));
+  EXPECT_DOUBLE_EQ(sac.q2Optimizer().learningRate(), sac.q1Optimizer().learningRate());
+  EXPECT_DOUBLE_EQ(sac.policyOptimizer().learningRate(), 2e-4);
+  EXPECT_DOUBLE_EQ(sac.alphaOptimizer().learningRate(), 2e-4);
+  std::ifstream csv(dir + "/progress.csv");
+  std::string header, first, second;
+  std::getline(csv, header);
+  std::getline(csv, first);
+  std::getline(csv, second);
+  EXPECT_EQ(header.substr(header.rfind(',') + 1), "q_lr");
+  EXPECT_EQ(first.substr(first.rfind(',') + 1), "0.001");      // 80 steps: not started
+  EXPECT_EQ(second.substr(second.rfind(',') + 1), "0.00075");  // 160 steps: halfway
+}
+
+}  // namespace
+}  // namespace cemrl
