@@ -11,6 +11,11 @@ namespace cemrl::nn {
 // forward keeps a copy of its input for backward; backward accumulates dW, db (call
 // zeroGrad between steps) and returns dX. Buffers are reallocated only when the batch
 // size changes, so a training loop at constant batch size does not allocate.
+// forwardUncached keeps no copy, for a caller that holds the input until backward (an
+// Mlp's hidden layers read the layer below's ReLU output): backwardWithInput is then
+// given it. Either forward can write max(y, 0) too, in the same pass as the bias: an
+// Mlp's hidden layer in one pass over y instead of three (bias, ReLU, the next layer's
+// copy), the same bits.
 template <typename Scalar>
 class Linear {
  public:
@@ -20,10 +25,16 @@ class Linear {
   // Zero weights and biases; initialise with the functions below (or Mlp does it).
   Linear(Index in_features, Index out_features);
 
-  const Mat& forward(const ConstRef<Scalar>& x);
+  // relu_out, when given, is resized and set to max(y, 0).
+  const Mat& forward(const ConstRef<Scalar>& x, Mat* relu_out = nullptr);
+  const Mat& forwardUncached(const ConstRef<Scalar>& x, Mat* relu_out = nullptr);
   // With input_grad = false the dX product is skipped (first layer of a network whose
-  // input needs no gradient) and the returned buffer is left as it was.
+  // input needs no gradient) and the returned buffer is left as it was. backward needs
+  // the input forward kept (std::logic_error after forwardUncached); backwardWithInput
+  // takes the x of the last forward from the caller.
   const Mat& backward(const ConstRef<Scalar>& dy, bool input_grad = true);
+  const Mat& backwardWithInput(const ConstRef<Scalar>& dy, const ConstRef<Scalar>& x,
+                               bool input_grad = true);
   void zeroGrad();
 
   // Weights uniform in [-bound, bound); biases uniform or constant.
@@ -50,7 +61,11 @@ class Linear {
  private:
   Mat weight_, weight_grad_;
   Vec bias_, bias_grad_;
+  // y = W x + b (and relu_out) for forward and forwardUncached.
+  void product(const ConstRef<Scalar>& x, Mat* relu_out);
+
   Mat x_, y_, dx_;
+  bool x_kept_ = false;  // x_ is the last forward's input
 };
 
 }  // namespace cemrl::nn

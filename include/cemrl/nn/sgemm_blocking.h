@@ -13,16 +13,48 @@
 
 #if defined(__AVX2__) && defined(__FMA__)
 #include <immintrin.h>
+#elif defined(__SSE2__)
+#include <emmintrin.h>
 #endif
 
 namespace cemrl::nn::sgemm {
 
 // One panel (W lanes x kc depth, lane index fastest) from lanes that are strided (lane i,
 // depth p at base[p + i * ld]); lanes past `lanes` zero. Shared by both kernels' pack.
+// This is a transpose (B of every forward product, A^T of every input gradient): four
+// lanes by four depths at a time through SSE registers, 2.7-3.5x the scalar copy on a
+// 200 x 2040 block (Zen 5), where the scalar one was about 5 % of an ELBO step.
 template <Index W>
 void packStrided(const float* base, Index ld, Index lanes, Index kc, float* panel) {
   if (lanes < W) std::fill(panel, panel + kc * W, 0.0f);
-  for (Index i = 0; i < lanes; ++i) {
+  Index i = 0;
+#if defined(__SSE2__)
+  const Index kc4 = kc / 4 * 4;
+  for (; i + 4 <= lanes; i += 4) {
+    const float* s0 = base + i * ld;
+    const float* s1 = s0 + ld;
+    const float* s2 = s1 + ld;
+    const float* s3 = s2 + ld;
+    float* out = panel + i;
+    Index p = 0;
+    for (; p < kc4; p += 4) {
+      __m128 r0 = _mm_loadu_ps(s0 + p), r1 = _mm_loadu_ps(s1 + p);
+      __m128 r2 = _mm_loadu_ps(s2 + p), r3 = _mm_loadu_ps(s3 + p);
+      _MM_TRANSPOSE4_PS(r0, r1, r2, r3);
+      _mm_storeu_ps(out + p * W, r0);
+      _mm_storeu_ps(out + (p + 1) * W, r1);
+      _mm_storeu_ps(out + (p + 2) * W, r2);
+      _mm_storeu_ps(out + (p + 3) * W, r3);
+    }
+    for (; p < kc; ++p) {
+      out[p * W] = s0[p];
+      out[p * W + 1] = s1[p];
+      out[p * W + 2] = s2[p];
+      out[p * W + 3] = s3[p];
+    }
+  }
+#endif
+  for (; i < lanes; ++i) {
     const float* src = base + i * ld;
     for (Index p = 0; p < kc; ++p) panel[p * W + i] = src[p];
   }

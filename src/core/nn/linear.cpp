@@ -1,5 +1,7 @@
 #include "cemrl/nn/linear.h"
 
+#include <stdexcept>
+
 #include "cemrl/nn/gemm.h"
 #include "cemrl/nn/random.h"
 #include "cemrl/nn/shape_check.h"
@@ -17,20 +19,64 @@ Linear<Scalar>::Linear(Index in_features, Index out_features)
 }
 
 template <typename Scalar>
-const typename Linear<Scalar>::Mat& Linear<Scalar>::forward(const ConstRef<Scalar>& x) {
+void Linear<Scalar>::product(const ConstRef<Scalar>& x, Mat* relu_out) {
   requireShape("Linear", "input", x.rows(), x.cols(), inFeatures(), -1);
-  x_ = x;  // same size as before: Eigen copies without reallocating
   y_.resize(outFeatures(), x.cols());
-  gemm<Scalar>(y_, weight_, false, x_, false, false);
-  y_.colwise() += bias_;
+  gemm<Scalar>(y_, weight_, false, x, false, false);
+  if (relu_out == nullptr) {
+    y_.colwise() += bias_;
+    return;
+  }
+  relu_out->resize(outFeatures(), x.cols());
+  // A column at a time, so the ReLU reads what the bias wrote from L1.
+  for (Index j = 0; j < y_.cols(); ++j) {
+    y_.col(j) += bias_;
+    relu_out->col(j) = y_.col(j).cwiseMax(Scalar(0));
+  }
+}
+
+template <typename Scalar>
+const typename Linear<Scalar>::Mat& Linear<Scalar>::forward(const ConstRef<Scalar>& x,
+                                                            Mat* relu_out) {
+  x_ = x;  // same size as before: Eigen copies without reallocating
+  x_kept_ = true;
+  product(x_, relu_out);
+  return y_;
+}
+
+template <typename Scalar>
+const typename Linear<Scalar>::Mat& Linear<Scalar>::forwardUncached(const ConstRef<Scalar>& x,
+                                                                    Mat* relu_out) {
+  // Without the copy, an input inside y_ or relu_out would be overwritten as it is read.
+  auto overlaps = [&](const Mat* m) {
+    return m != nullptr && m->size() > 0 && x.size() > 0 && x.data() < m->data() + m->size() &&
+           m->data() < x.data() + x.outerStride() * x.cols();
+  };
+  if (overlaps(&y_) || overlaps(relu_out))
+    throwShape("Linear", "forwardUncached: the input overlaps an output buffer");
+  product(x, relu_out);
+  x_kept_ = false;
   return y_;
 }
 
 template <typename Scalar>
 const typename Linear<Scalar>::Mat& Linear<Scalar>::backward(const ConstRef<Scalar>& dy,
                                                              bool input_grad) {
-  requireShape("Linear", "output gradient", dy.rows(), dy.cols(), outFeatures(), x_.cols());
-  gemm<Scalar>(weight_grad_, dy, false, x_, true, true);
+  if (!x_kept_) {
+    throw std::logic_error(
+        "Linear::backward: the last forward kept no input (forwardUncached): use "
+        "backwardWithInput");
+  }
+  return backwardWithInput(dy, x_, input_grad);
+}
+
+template <typename Scalar>
+const typename Linear<Scalar>::Mat& Linear<Scalar>::backwardWithInput(const ConstRef<Scalar>& dy,
+                                                                      const ConstRef<Scalar>& x,
+                                                                      bool input_grad) {
+  requireShape("Linear", "output gradient", dy.rows(), dy.cols(), outFeatures(), y_.cols());
+  requireShape("Linear", "input", x.rows(), x.cols(), inFeatures(), y_.cols());
+  gemm<Scalar>(weight_grad_, dy, false, x, true, true);
   bias_grad_ += dy.rowwise().sum();
   if (input_grad) {
     dx_.resize(inFeatures(), dy.cols());

@@ -128,3 +128,56 @@ TEST(Linear, ShapeErrorsThrowAndNameTheLayer) {
   EXPECT_THROW(l.backward(Mat::Zero(3, 5)), std::invalid_argument);  // wrong width
   EXPECT_THROW(Linear<double>(0, 3), std::invalid_argument);
 }
+
+// What an Mlp's hidden layers use: no copy of the input, the ReLU in the bias's pass.
+// The same bits as forward, a ReLU after it and backward.
+TEST(Linear, UncachedForwardWithReluGivesTheSameBits) {
+  std::mt19937_64 rng(6);
+  Linear<float> a(37, 45);
+  a.initWeightsUniform(rng, 0.3f);
+  a.initBiasUniform(rng, 0.3f);
+  Linear<float> b = a;
+  Matrix<float> x(37, 29), dy(45, 29);
+  fillNormal(x, rng);
+  fillNormal(dy, rng);
+  Matrix<float> relu_a, relu_b;
+  const Matrix<float> ya = a.forward(x, &relu_a);
+  const Matrix<float> yb = b.forwardUncached(x, &relu_b);
+  EXPECT_EQ(ya, yb);
+  EXPECT_EQ(relu_a, Matrix<float>(ya.cwiseMax(0.0f)));
+  EXPECT_EQ(relu_a, relu_b);
+  EXPECT_GT((ya.array() < 0.0f).count(), 0);  // the ReLU had something to clip
+  EXPECT_GT((ya.array() > 0.0f).count(), 0);
+  const Matrix<float> dxa = a.backward(dy);
+  const Matrix<float> dxb = b.backwardWithInput(dy, x);
+  EXPECT_EQ(dxa, dxb);
+  EXPECT_EQ(a.weightGrad(), b.weightGrad());
+  EXPECT_EQ(a.biasGrad(), b.biasGrad());
+}
+
+TEST(Linear, UncachedForwardNeedsItsInputBackAndAnInputOfItsOwn) {
+  std::mt19937_64 rng(7);
+  Linear<double> l(4, 4);
+  l.initWeightsUniform(rng, 1.0);
+  const Mat x = randn(4, 3, rng);
+  l.forwardUncached(x);
+  try {
+    l.backward(Mat::Zero(4, 3));
+    FAIL() << "backward ran on an input it never kept";
+  } catch (const std::logic_error& e) {
+    EXPECT_NE(std::string(e.what()).find("backwardWithInput"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(l.backwardWithInput(Mat::Zero(4, 3), Mat::Zero(4, 2)), std::invalid_argument);
+  EXPECT_NO_THROW(l.backwardWithInput(Mat::Zero(4, 3), x));
+  // Read in place, the layer's own output would be overwritten while it is multiplied.
+  Mat relu;
+  l.forwardUncached(x, &relu);
+  EXPECT_THROW(l.forwardUncached(l.output()), std::invalid_argument);
+  EXPECT_THROW(l.forwardUncached(relu, &relu), std::invalid_argument);
+  // forward keeps a copy first, so its own output is a valid input there.
+  Mat expected = l.weight() * l.output();
+  expected.colwise() += l.bias();
+  EXPECT_LT((l.forward(l.output()) - expected).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_NO_THROW(l.backward(Mat::Zero(4, 3)));
+}
+

@@ -84,6 +84,33 @@ TEST(Mlp, WithLayerNormGradientCheckAndTheSameParameters) {
   EXPECT_GT((same.forward(x) - net.forward(x)).cwiseAbs().maxCoeff(), 1e-3);
 }
 
+// Without layer norm the hidden ReLUs run inside the Linears (no copies between layers):
+// the bits of the layer-by-layer composition, forward and backward, so that the shipped
+// models act as they were trained.
+TEST(Mlp, FusedHiddenLayersGiveTheLayerByLayerBits) {
+  std::mt19937_64 rng(27);
+  Mlp<float> net({23, 64, 48, 6}, rng);
+  net.layers().back().initWeightsUniform(rng, 0.5f);
+  std::vector<Linear<float>> layers = net.layers();
+  std::vector<ReLU<float>> relus(2);
+  Matrix<float> x(23, 40), dy(6, 40);
+  fillNormal(x, rng);
+  fillNormal(dy, rng);
+  const Matrix<float>* h = &layers[0].forward(x);
+  for (std::size_t i = 0; i < 2; ++i) h = &layers[i + 1].forward(relus[i].forward(*h));
+  EXPECT_EQ(net.forward(x), *h);
+  for (std::size_t i = 0; i < 2; ++i) EXPECT_EQ(net.activationInput(i), layers[i].output());
+  net.zeroGrad();
+  const Matrix<float> dx = net.backward(dy);
+  const Matrix<float>* g = &layers[2].backward(dy);
+  for (std::size_t i = 2; i-- > 0;) g = &layers[i].backward(relus[i].backward(*g));
+  EXPECT_EQ(dx, *g);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(net.layers()[i].weightGrad(), layers[i].weightGrad()) << "layer " << i;
+    EXPECT_EQ(net.layers()[i].biasGrad(), layers[i].biasGrad()) << "layer " << i;
+  }
+}
+
 TEST(Mlp, SingleLinearLayerWorks) {
   std::mt19937_64 rng(21);
   Mlp<double> net({3, 2}, rng);
