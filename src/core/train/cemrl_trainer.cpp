@@ -304,8 +304,7 @@ void CemrlTrainer::appendCsv(const EpochLog& log) {
       << ',' << s.policy_loss << ',' << s.alpha << ',' << s.log_pi_mean;
   if (pearl()) out << ',' << ev(log.eval_few_shot.final_return);
   if (config_.entropy_schedule.active()) out << ',' << model_->sac().targetEntropy();
-  if (config_.q_lr_schedule.active())
-    out << ',' << model_->sac().q1Optimizer().learningRate();
+  if (config_.q_lr_schedule.active()) out << ',' << model_->sac().q1Optimizer().learningRate();
   out << '\n';
 }
 

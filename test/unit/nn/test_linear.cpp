@@ -180,4 +180,3 @@ TEST(Linear, UncachedForwardNeedsItsInputBackAndAnInputOfItsOwn) {
   EXPECT_LT((l.forward(l.output()) - expected).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_NO_THROW(l.backward(Mat::Zero(4, 3)));
 }
-

@@ -6,8 +6,10 @@
 
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "cemrl/train/cemrl_config.h"
 #include "cemrl/train/cemrl_trainer.h"
@@ -18,6 +20,27 @@ namespace cemrl {
 namespace {
 
 std::string withSac(const std::string& keys) { return tinyConfigWith("sac", keys); }
+
+// The last column of a tiny run's progress.csv: its header, then epoch 1's and 2's values.
+std::vector<std::string> lastColumn(const std::string& dir) {
+  std::ifstream csv(dir + "/progress.csv");
+  std::vector<std::string> column;
+  for (std::string line; std::getline(csv, line);)
+    column.push_back(line.substr(line.rfind(',') + 1));
+  return column;
+}
+
+// Each of `bad` (keys of the sac section) is refused with a message naming `key`.
+void expectRefused(std::initializer_list<const char*> bad, const std::string& key) {
+  for (const char* keys : bad) {
+    try {
+      CemrlConfig::fromText(withSac(keys));
+      ADD_FAILURE() << "accepted: " << keys;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  }
+}
 
 TEST(StepSchedule, HoldsThenAnnealsLinearlyThenHolds) {
   StepSchedule s;
@@ -46,19 +69,13 @@ TEST(StepSchedule, EntropyConfigKeysAndTheirErrors) {
   EXPECT_DOUBLE_EQ(*c.entropy_schedule.final, -6.0);
   EXPECT_EQ(c.entropy_schedule.start_step, 60000u);
   EXPECT_EQ(c.entropy_schedule.end_step, 140000u);
-  for (const char* bad : {"target_entropy_final: -6",  // no steps
-                          "target_entropy_final: -6, target_entropy_anneal_steps: [100]",
-                          "target_entropy_final: -6, target_entropy_anneal_steps: [200, 100]",
-                          "target_entropy_final: -6, target_entropy_anneal_steps: [-5, 100]",
-                          "target_entropy_final: .nan, target_entropy_anneal_steps: [0, 100]",
-                          "target_entropy_anneal_steps: [0, 100]"}) {  // no final value
-    try {
-      CemrlConfig::fromText(withSac(bad));
-      ADD_FAILURE() << "accepted: " << bad;
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find("target_entropy_"), std::string::npos) << e.what();
-    }
-  }
+  expectRefused({"target_entropy_final: -6",  // no steps
+                 "target_entropy_final: -6, target_entropy_anneal_steps: [100]",
+                 "target_entropy_final: -6, target_entropy_anneal_steps: [200, 100]",
+                 "target_entropy_final: -6, target_entropy_anneal_steps: [-5, 100]",
+                 "target_entropy_final: .nan, target_entropy_anneal_steps: [0, 100]",
+                 "target_entropy_anneal_steps: [0, 100]"},  // no final value
+                "target_entropy_");
 }
 
 // The tiny run collects 2 episodes of 40 steps per epoch: 80 steps before epoch 1's updates,
@@ -73,14 +90,9 @@ TEST(StepSchedule, TheTrainerUpdatesOnTheScheduledTarget) {
   trainer.run();
   EXPECT_FLOAT_EQ(trainer.model().sac().targetEntropy(), -1.0f);  // 1 + 160/320 * (-4)
   // The log shows each epoch's target, in its own column.
-  std::ifstream csv(dir + "/progress.csv");
-  std::string header, first, second;
-  std::getline(csv, header);
-  std::getline(csv, first);
-  std::getline(csv, second);
-  EXPECT_EQ(header.substr(header.rfind(',') + 1), "target_entropy");
-  EXPECT_EQ(first.substr(first.rfind(',') + 1), "0");    // 1 + 80/320 * (-4)
-  EXPECT_EQ(second.substr(second.rfind(',') + 1), "-1");
+  EXPECT_EQ(lastColumn(dir), (std::vector<std::string>{"target_entropy",
+                                                       "0",  // 1 + 80/320 * (-4)
+                                                       "-1"}));
 }
 
 TEST(StepSchedule, CriticLearningRateConfigKeysAndTheirErrors) {
@@ -94,19 +106,13 @@ TEST(StepSchedule, CriticLearningRateConfigKeysAndTheirErrors) {
   EXPECT_EQ(c.q_lr_schedule.start_step, 100000u);
   EXPECT_EQ(c.q_lr_schedule.end_step, 150000u);
   EXPECT_DOUBLE_EQ(c.q_lr_schedule.at(c.sac.q_lr, 125000), 6.5e-4);
-  for (const char* bad : {"q_lr_final: 3.0e-4",  // no steps
-                          "q_lr_final: 0, q_lr_anneal_steps: [0, 100]",
-                          "q_lr_final: -1.0e-4, q_lr_anneal_steps: [0, 100]",
-                          "q_lr_final: .inf, q_lr_anneal_steps: [0, 100]",
-                          "q_lr_final: 3.0e-4, q_lr_anneal_steps: [200, 100]",
-                          "q_lr_anneal_steps: [0, 100]"}) {  // no final value
-    try {
-      CemrlConfig::fromText(withSac(bad));
-      ADD_FAILURE() << "accepted: " << bad;
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find("q_lr_"), std::string::npos) << e.what();
-    }
-  }
+  expectRefused({"q_lr_final: 3.0e-4",  // no steps
+                 "q_lr_final: 0, q_lr_anneal_steps: [0, 100]",
+                 "q_lr_final: -1.0e-4, q_lr_anneal_steps: [0, 100]",
+                 "q_lr_final: .inf, q_lr_anneal_steps: [0, 100]",
+                 "q_lr_final: 3.0e-4, q_lr_anneal_steps: [200, 100]",
+                 "q_lr_anneal_steps: [0, 100]"},  // no final value
+                "q_lr_");
 }
 
 // Both critics take the scheduled rate, the actor and the temperature keep theirs, and
@@ -124,14 +130,9 @@ TEST(StepSchedule, TheTrainerUpdatesTheCriticsAtTheScheduledRate) {
   EXPECT_DOUBLE_EQ(sac.q2Optimizer().learningRate(), sac.q1Optimizer().learningRate());
   EXPECT_DOUBLE_EQ(sac.policyOptimizer().learningRate(), 2e-4);
   EXPECT_DOUBLE_EQ(sac.alphaOptimizer().learningRate(), 2e-4);
-  std::ifstream csv(dir + "/progress.csv");
-  std::string header, first, second;
-  std::getline(csv, header);
-  std::getline(csv, first);
-  std::getline(csv, second);
-  EXPECT_EQ(header.substr(header.rfind(',') + 1), "q_lr");
-  EXPECT_EQ(first.substr(first.rfind(',') + 1), "0.001");      // 80 steps: not started
-  EXPECT_EQ(second.substr(second.rfind(',') + 1), "0.00075");  // 160 steps: halfway
+  EXPECT_EQ(lastColumn(dir), (std::vector<std::string>{"q_lr",
+                                                       "0.001",       // 80 steps: not started
+                                                       "0.00075"}));  // 160 steps: halfway
 }
 
 }  // namespace
