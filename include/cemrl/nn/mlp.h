@@ -58,7 +58,7 @@ class Mlp {
   std::vector<Index> widths_;
   std::vector<Linear<Scalar>> linears_;
   std::vector<LayerNorm<Scalar>> norms_;  // empty, or norms_[i] between linears_[i] and relus_[i]
-  std::vector<ReLU<Scalar>> relus_;       // relus_[i] follows linears_[i] (or norms_[i])
+  std::vector<ReLU<Scalar>> relus_;       // with layer_norm only: relus_[i] follows norms_[i]
   // Without layer_norm the ReLUs run inside the Linears: hidden_[i] is linears_[i]'s
   // output after its ReLU, masked_[i] the gradient through that ReLU.
   std::vector<Mat> hidden_, masked_;

@@ -16,7 +16,8 @@ namespace cemrl {
 //   the released target.
 // - The critics' learning rate (sac.q_lr_final, sac.q_lr_anneal_steps): 1e-3 instead of
 //   3e-4 reaches the released 200k return by 100k, but one training seed in three fell
-//   back after 200k with it.
+//   back after 200k with it; annealed to 3e-4 over 100k-180k, that seed ended ahead of
+//   both fixed rates.
 struct StepSchedule {
   std::optional<double> final;  // the value from end_step on
   uint64_t start_step = 0;      // *_anneal_steps: [start, end]

@@ -25,9 +25,9 @@ Mlp<Scalar>::Mlp(const std::vector<Index>& widths, std::mt19937_64& rng, bool la
       l.initBiasUniform(rng, Scalar(kLastLayerInit));
     }
   }
-  relus_.resize(n - 1);
   if (layer_norm) {
     norms_.resize(n - 1);
+    relus_.resize(n - 1);
   } else {
     hidden_.resize(n - 1);
     masked_.resize(n - 1);
@@ -61,9 +61,9 @@ const typename Mlp<Scalar>::Mat& Mlp<Scalar>::backward(const ConstRef<Scalar>& d
                                                        bool input_grad) {
   if (dy.rows() != outFeatures() || dy.cols() != output().cols())
     requireShape("Mlp", "output gradient", dy.rows(), dy.cols(), outFeatures(), output().cols());
-  if (relus_.empty()) return linears_[0].backward(dy, input_grad);
+  const std::size_t n = linears_.size();
+  if (n == 1) return linears_[0].backward(dy, input_grad);
   if (norms_.empty()) {
-    const std::size_t n = linears_.size();
     const Mat* g = &linears_[n - 1].backwardWithInput(dy, hidden_[n - 2]);
     for (std::size_t i = n - 1; i-- > 0;) {
       // nn::ReLU's backward: the derivative at 0 taken as 0.
