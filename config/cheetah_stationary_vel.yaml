@@ -54,6 +54,14 @@ reconstruction:
 sac:
   hidden: [300, 300, 300]
   lr: 3.0e-4
+  # The critics' Adam rate 1e-3 (3.3x the released 3e-4, the policy and the temperature
+  # keep 3e-4) up to 100k env steps, then down to 3e-4 by 180k: faster early like a fixed
+  # 1e-3, without its late collapse on one seed in three. Three training seeds' picks
+  # -23.0 / -18.8 / -21.3 (100 test episodes) against 3e-4 throughout -21.6 / -24.4 / -23.4
+  # (docs/runs/cheetah_stationary_vel_critic_lr_502k).
+  q_lr: 1.0e-3
+  q_lr_final: 3.0e-4
+  q_lr_anneal_steps: [100000, 180000]
   gamma: 0.99
   tau: 5.0e-3
   # SAC's target entropy from 0 to the released -6 (-action dimension) over 100k-180k env
@@ -64,8 +72,9 @@ sac:
   target_entropy_final: -6
   target_entropy_anneal_steps: [100000, 180000]
 train:
-  epochs: 157                 # 502.4k env steps, 2 h 36 min on 2 cores; the shipped model is
-                              # epoch 149, picked on the training tasks (select_model.sh)
+  epochs: 157                 # 502.4k env steps, 1 h 44 min on one core (Zen 5); the shipped
+                              # model is seed 1's epoch 153, picked on the training tasks
+                              # (select_model.sh)
   seed: 0
   threads: 2                  # SAC and ELBO updates: 1 or 2 threads, the same result
   buffer_capacity: 1000000
