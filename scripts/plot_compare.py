@@ -3,13 +3,16 @@
 
 usage: plot_compare.py A/progress.csv B/progress.csv ... --label A --label B
                        [--out compare.png] [--reference NAME] [--max-steps N] [--collect]
+                       [--switch]
 
 Per run: the per-epoch evaluation with the task fixed per episode (zero-shot, the
 CEMRL protocol) and, for pearl-mode runs, the few-shot return (PEARL's protocol: the
 last of a task's episodes, posterior from the earlier ones); with --collect also the
 mean return of the epoch's collection episodes (the stochastic policy on training tasks),
 which shows where the deterministic policy falls behind the one it was trained as; the
-released CEMRL results as reference points.
+released CEMRL results as reference points. With --switch a second panel shows the
+evaluation with task switches inside the episodes, where a run whose belief does not
+follow the task falls behind even when its fixed-task return is high.
 """
 import argparse
 import math
@@ -33,17 +36,24 @@ def main():
     ap.add_argument("--title", default=None)
     ap.add_argument("--collect", action="store_true",
                     help="also draw the collection return (stochastic policy), dotted")
+    ap.add_argument("--switch", action="store_true",
+                    help="second panel: the evaluation with task switches inside episodes")
     args = ap.parse_args()
     if args.label and len(args.label) != len(args.csv):
         ap.error(f"{len(args.label)} labels for {len(args.csv)} CSVs")
     labels = args.label or args.csv
 
-    fig, ax = plt.subplots(figsize=(8, 5))
+    fig, axes = plt.subplots(1, 2 if args.switch else 1, figsize=(15 if args.switch else 8, 5),
+                             squeeze=False)
+    ax = axes[0, 0]
     for path, label in zip(args.csv, labels):
         rows = [r for r in read(path) if float(r["env_steps"]) <= args.max_steps]
         steps = [s / 1e3 for s in column(rows, "env_steps")]
         line, = ax.plot(*finite(steps, column(rows, "eval_return_fixed")), "o-", ms=3,
                         label=f"{label}: zero-shot, task fixed")
+        if args.switch:
+            axes[0, 1].plot(*finite(steps, column(rows, "eval_return_switch")), "o-", ms=3,
+                            color=line.get_color(), label=f"{label}: task switches")
         if args.collect:
             ax.plot(steps, column(rows, "collect_return"), ":", color=line.get_color(),
                     label=f"{label}: collection (stochastic policy)")
@@ -59,6 +69,13 @@ def main():
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     ax.set_title(args.title or "evaluation return against env steps")
+    if args.switch:
+        right = axes[0, 1]
+        right.set_xlabel("environment steps (k)")
+        right.set_ylabel("mean episode return, task switches inside episodes")
+        right.grid(alpha=0.3)
+        right.legend(fontsize=8)
+        right.set_title("with task switches (no released figure)")
     fig.tight_layout()
     fig.savefig(args.out, dpi=110)
     print(args.out)
