@@ -23,7 +23,7 @@ import zlib
 
 import numpy as np
 
-SNAPSHOT_MAGICS = {0x32524250: True, 0x43524250: False}  # "PBR2" (with base tasks), "PBRC"
+SNAPSHOT_MAGICS = {0x32524250, 0x43524250}  # "PBR2" and the older "PBRC": same leading columns
 WRONG_WAY = -0.3  # m/s: the evaluation's settling tolerance
 
 
