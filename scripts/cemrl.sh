@@ -98,7 +98,11 @@ cmd=${1:-help}
 case "$cmd" in
   build) install_packages; build ;;
   test)
-    install_packages; build
+    install_packages
+    # The docs' relative links and anchors (a second, cheap check of the README's truth).
+    log "documentation links (scripts/check_docs.py)"
+    /usr/bin/python3 "$repo/scripts/check_docs.py" "$repo"
+    build
     # In a subshell: the sanitizer workspace below must not get this one as an underlay
     # (a program it lacks would be found here, uninstrumented).
     (ros_env; run_tests)
