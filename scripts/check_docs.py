@@ -10,6 +10,7 @@ existing file or folder, and a #fragment must be a heading of the target Markdow
 repeated heading gets -1, -2, ...). Web links are not fetched. Prints one line per broken
 link and exits 1 if there is any.
 """
+import functools
 import os
 import re
 import subprocess
@@ -22,7 +23,7 @@ FENCE = re.compile(r"^\s*(```|~~~)")
 
 def markdown_files(repo):
     try:
-        out = subprocess.run(["git", "-C", repo, "ls-files", "*.md", "**/*.md"],
+        out = subprocess.run(["git", "-C", repo, "ls-files", "*.md"],
                              check=True, capture_output=True, text=True).stdout.split()
         return sorted(set(os.path.join(repo, f) for f in out))
     except (OSError, subprocess.CalledProcessError):
@@ -45,19 +46,18 @@ def prose_lines(path):
                 yield number, re.sub(r"`[^`]*`", "", line)
 
 
-def anchors(path, cache={}):
-    if path not in cache:
-        seen, out = {}, set()
-        for _, line in prose_lines(path):
-            m = HEADING.match(line.rstrip("\n"))
-            if not m:
-                continue
-            slug = re.sub(r"[^\w\- ]", "", m.group(2).strip().lower()).replace(" ", "-")
-            n = seen.get(slug, 0)
-            seen[slug] = n + 1
-            out.add(slug if n == 0 else f"{slug}-{n}")
-        cache[path] = out
-    return cache[path]
+@functools.lru_cache(maxsize=None)
+def anchors(path):
+    seen, out = {}, set()
+    for _, line in prose_lines(path):
+        m = HEADING.match(line.rstrip("\n"))
+        if not m:
+            continue
+        slug = re.sub(r"[^\w\- ]", "", m.group(2).strip().lower()).replace(" ", "-")
+        n = seen.get(slug, 0)
+        seen[slug] = n + 1
+        out.add(slug if n == 0 else f"{slug}-{n}")
+    return out
 
 
 def main():

@@ -64,18 +64,15 @@ def main():
     if args.reference:
         plot_reference(ax, args.reference, unit=1e3, max_steps=args.max_steps,
                        label="released CEMRL")
-    ax.set_xlabel("environment steps (k)")
     ax.set_ylabel("mean episode return (5 test episodes per epoch)")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
     ax.set_title(args.title or "evaluation return against env steps")
     if args.switch:
-        right = axes[0, 1]
-        right.set_xlabel("environment steps (k)")
-        right.set_ylabel("mean episode return, task switches inside episodes")
-        right.grid(alpha=0.3)
-        right.legend(fontsize=8)
-        right.set_title("with task switches (no released figure)")
+        axes[0, 1].set_ylabel("mean episode return, task switches inside episodes")
+        axes[0, 1].set_title("with task switches (no released figure)")
+    for a in axes[0]:
+        a.set_xlabel("environment steps (k)")
+        a.grid(alpha=0.3)
+        a.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(args.out, dpi=110)
     print(args.out)
