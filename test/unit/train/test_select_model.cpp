@@ -1,6 +1,6 @@
 // scripts/select_model.sh on a real run: it evaluates every kept model in epoch order
-// with the built cemrl_eval, writes its table and names the best line's file; without
-// kept models it stops with a message.
+// with the built cemrl_eval, writes its table and names the best line's file, the same
+// table with models evaluated side by side; without kept models it stops with a message.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -20,10 +20,17 @@ namespace {
 
 std::string siblingEval() { return siblingProgram("cemrl_eval"); }
 
-std::string selectModel(const std::string& dir, int& status) {
+std::string selectModel(const std::string& dir, int& status, int jobs = 1) {
   return runCommand("CEMRL_EVAL=" + siblingEval() + " " + packageDir() + "/scripts/select_model.sh " +
-                 dir + " 2 2>&1",
-             status);
+                        dir + " 2 " + std::to_string(jobs) + " 2>&1",
+                    status);
+}
+
+std::string readFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
 }
 
 struct Row {
@@ -71,6 +78,13 @@ TEST(SelectModel, RanksEveryKeptModelInEpochOrderAndNamesTheBest) {
     if (rows[i].mean > best->mean) best = &rows[i];
   }
   EXPECT_NE(out.find("best: " + best->file), std::string::npos) << out;
+
+  // Three models on two jobs: one waits for a free job, and the lines keep epoch order.
+  const std::string table1 = readFile(dir + "/models/selection.txt");
+  const std::string out2 = selectModel(dir, status, 2);
+  ASSERT_EQ(status, 0) << out2;
+  EXPECT_EQ(readFile(dir + "/models/selection.txt"), table1);
+  EXPECT_EQ(out2, out);
 }
 
 TEST(SelectModel, WithoutKeptModelsStopsWithAMessage) {
@@ -82,6 +96,16 @@ TEST(SelectModel, WithoutKeptModelsStopsWithAMessage) {
   EXPECT_NE(status, 0);
   EXPECT_NE(out.find("--keep-models-from"), std::string::npos) << out;
   EXPECT_FALSE(std::filesystem::exists(dir + "/models/selection.txt"));
+}
+
+TEST(SelectModel, RefusesAJobCountThatIsNotAPositiveInteger) {
+  const std::string dir = testing::TempDir() + "cemrl_select_model_jobs";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  int status = 0;
+  const std::string out = selectModel(dir, status, 0);
+  EXPECT_NE(status, 0);
+  EXPECT_NE(out.find("JOBS must be a positive integer, got '0'"), std::string::npos) << out;
 }
 
 }  // namespace
