@@ -5,6 +5,8 @@ env:
   robot: half_cheetah         # models/half_cheetah.xml
   episode_length: 800          # steps of 0.05 s, then truncated
   frame_skip: 5               # physics steps (0.01 s) per env step
+  # Released layout: 20 values with the torso's x. Left out (19 values): in 800-step
+  # episodes x reaches tens of metres, inputs the policy never saw while it was slower.
   observe_forward_position: false
   ctrl_cost_weight: 0.05      # reward -= weight * sum(a^2)
   reset_noise:
@@ -57,14 +59,16 @@ sac:
   # target_entropy: -6        # default: -action dimension
 train:
   epochs: 80
-  seed: 0
+  seed: 1
+  threads: 2                  # SAC and ELBO updates: 1 or 2 threads, the same result
   buffer_capacity: 1000000
   collect_episodes: 4          # per epoch, each on a random training task (released: 20)
   sac_steps: 2000             # per epoch: 0.6 updates per env step (released: 0.125)
   sac_batch_size: 256
   checkpoint_every: 1         # epochs
   snapshot_buffer: true       # so that --resume continues with the same data
-  next_z: same                # SAC's target on the transition's own z
+  next_z: same                # SAC's target on the transition's own z: about 2x faster learning
+                              # here than next (docs/results.md)
 eval:
   episodes: 5                 # on test tasks, with task switches and again without
   switching: {mode: time, min_interval_steps: 100, max_interval_steps: 200}
