@@ -4,8 +4,8 @@
 usage: plot_bag.py BAG [--transition-topic transition] [--belief-topic belief]
                        [--out-prefix PREFIX]
 
-Writes PREFIX_velocity.png (goal vs actual forward velocity over time, task changes
-marked), and when the bag has beliefs PREFIX_belief.png (the task code z with its
+Writes PREFIX_velocity.png (goal vs actual forward velocity over time, task changes and
+episode starts marked), and when the bag has beliefs PREFIX_belief.png (the task code z with its
 spread against the true task parameter, and the class probabilities over time).
 Topic names may be given with or without a leading slash or namespace.
 """
@@ -26,6 +26,13 @@ def find_topic(bag, wanted):
         if name == wanted or name.lstrip("/") == wanted.lstrip("/") or name.endswith("/" + wanted):
             return name
     return None
+
+
+def legend_above(ax, handles, labels):
+    # Above the axes, not inside: a legend in a corner hid the true goal wherever the
+    # goal sat at the top of its range.
+    ax.legend(handles, labels, loc="lower left", bbox_to_anchor=(0.0, 1.0), ncol=len(labels),
+              fontsize=8, frameon=False)
 
 
 def main():
@@ -49,7 +56,10 @@ def main():
 
     times, goals, velocities, family = [], [], [], None
     stamps_task = {}
+    resets = []
     for _, msg, _ in bag.read_messages(topics=[t_topic]):
+        if msg.reset:
+            resets.append(msg.header.stamp.to_sec())
         if msg.reset or not msg.task.params:
             continue
         t = msg.header.stamp.to_sec()
@@ -72,11 +82,15 @@ def main():
     for i in range(1, len(goals)):
         if goals[i] != goals[i - 1]:
             ax.axvline(rel[i], color="grey", ls=":", lw=0.8)
+    # A new episode starts from rest: its speed dip is the restart, not a stumble.
+    for k, t in enumerate(resets):
+        ax.axvline(t - t0, color="tab:red", ls="--", lw=0.8,
+                   label="new episode (from rest)" if k == 0 else None)
     ax.set_xlabel("time (s)")
     ax.set_ylabel("m/s")
-    ax.legend()
+    legend_above(ax, *ax.get_legend_handles_labels())
     ax.grid(alpha=0.3)
-    ax.set_title(os.path.basename(args.bag))
+    ax.set_title(os.path.basename(args.bag), pad=28)
     fig.tight_layout()
     fig.savefig(prefix + "_velocity.png", dpi=110)
     print(prefix + "_velocity.png")
@@ -103,8 +117,9 @@ def main():
     ax2 = ax.twinx()
     ax2.plot(bt, truth, "k--", lw=1, label="true task parameter")
     ax2.set_ylabel("true task parameter")
-    ax.legend(loc="upper left", fontsize=8)
-    ax2.legend(loc="upper right", fontsize=8)
+    h1, l1 = ax.get_legend_handles_labels()
+    h2, l2 = ax2.get_legend_handles_labels()
+    legend_above(ax, h1 + h2, l1 + l2)
     ax.grid(alpha=0.3)
     ax = axes[1]
     for k in range(len(probs[0])):
@@ -112,7 +127,7 @@ def main():
     ax.set_ylim(-0.05, 1.05)
     ax.set_xlabel("time (s)")
     ax.set_ylabel("class probability")
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=8, loc="center left", bbox_to_anchor=(1.0, 0.5))
     ax.grid(alpha=0.3)
     fig.tight_layout()
     fig.savefig(prefix + "_belief.png", dpi=110)
