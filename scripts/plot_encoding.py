@@ -10,6 +10,15 @@ spread of the per-tick means. With several classes a second panel stacks the mea
 probabilities per task. Prints greppable `key value` lines: tasks, settled_ticks,
 spearman_rho, spearman_rho_ticks and, with several classes, class_accuracy and
 class_separation. Writes PREFIX_encoding.png (PREFIX: first trace without .csv).
+
+For task changes inside episodes it also prints how the belief gets to its new level,
+per direction of the change (up: task_param rises): changes_up/_down (changes whose
+segment outlasts --settle), then _level_ticks_median/_max and _level_never: with one
+class, the first tick with z0 within 10 % of the goals' z scale (the span of the per-task
+means) of the segment's settled mean, and _off_scale_share / _off_scale_ticks_median/_max,
+the ticks before it with z0 outside that span widened by 5 % (a belief that leaves the
+scale of the goals on its way); with several classes, the first tick whose most likely
+class is the segment's settled majority class (z0 belongs to different classes there).
 """
 import argparse
 import csv
@@ -91,6 +100,56 @@ def spearman(x, y):
     return float((rx * ry).sum() / den) if den > 0 else float("nan")
 
 
+def change_response(episode, task, z, cls, settle, lo, hi):
+    """Per change inside an episode: (direction, ticks to its level, ticks off the scale).
+
+    cls None: z's level; else the class's (ticks off the scale None). None for the ticks
+    to its level when the belief never gets there within the segment."""
+    width = hi - lo
+    near, margin = 0.10 * width, 0.05 * width
+    starts = [i for i in range(1, len(task))
+              if episode[i] == episode[i - 1] and task[i] != task[i - 1]]
+    out = []
+    for i in starts:
+        end = i
+        while end < len(task) and episode[end] == episode[i] and task[end] == task[i]:
+            end += 1
+        if end - i <= settle:
+            continue  # too short to have a settled level
+        way = "up" if task[i] > task[i - 1] else "down"
+        if cls is not None:
+            seg = cls[i:end]
+            hit = np.flatnonzero(seg == np.bincount(seg[settle:]).argmax())
+            out.append((way, int(hit[0]) if len(hit) else None, None))
+            continue
+        seg = z[i:end]
+        hit = np.flatnonzero(np.abs(seg - seg[settle:].mean()) <= near)
+        reach = int(hit[0]) if len(hit) else None
+        before = seg[:reach if reach is not None else len(seg)]
+        off = int(np.sum((before < lo - margin) | (before > hi + margin)))
+        out.append((way, reach, off))
+    return out
+
+
+def print_change_response(changes):
+    for way in ("up", "down"):
+        mine = [c for c in changes if c[0] == way]
+        print(f"changes_{way} {len(mine)}")
+        if not mine:
+            continue
+        reached = [c[1] for c in mine if c[1] is not None]
+        if reached:
+            print(f"changes_{way}_level_ticks_median {np.median(reached):g}")
+            print(f"changes_{way}_level_ticks_max {max(reached)}")
+        print(f"changes_{way}_level_never {len(mine) - len(reached)}")
+        off = [c[2] for c in mine if c[2] is not None]
+        if not off:
+            continue
+        print(f"changes_{way}_off_scale_share {np.mean([o > 0 for o in off]):.3f}")
+        print(f"changes_{way}_off_scale_ticks_median {np.median(off):g}")
+        print(f"changes_{way}_off_scale_ticks_max {max(off)}")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("traces", nargs="+", help="CSV files from cemrl_eval --trace")
@@ -108,6 +167,7 @@ def main():
         # The mask restarts per file, so equal episode numbers in two files never merge.
         masks.append(settled_mask(d[:, 0], d[:, 1], args.settle))
         parts.append(d)
+    raw = parts
     d = np.concatenate(parts)[np.concatenate(masks)]
     if len(d) == 0:
         fail(f"no settled ticks: every task segment is shorter than --settle {args.settle}")
@@ -133,6 +193,14 @@ def main():
         # A task is separated when no other task value shares its majority class.
         unique = [np.sum(major == m) == 1 for m in major]
         print(f"class_separation {np.mean(unique):.4f}")
+    if len(tasks) > 1:
+        changes = []
+        for r in raw:  # per file, like the mask
+            changes += change_response(r[:, 0], r[:, 1], r[:, 3],
+                                       r[:, 2].astype(int) if several else None,
+                                       args.settle, zmean.min(), zmean.max())
+        if changes:
+            print_change_response(changes)
 
     fig, axes = plt.subplots(1, 2 if several else 1, figsize=(11 if several else 6.5, 4.5),
                              squeeze=False)
