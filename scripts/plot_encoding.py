@@ -167,7 +167,6 @@ def main():
         # The mask restarts per file, so equal episode numbers in two files never merge.
         masks.append(settled_mask(d[:, 0], d[:, 1], args.settle))
         parts.append(d)
-    raw = parts
     d = np.concatenate(parts)[np.concatenate(masks)]
     if len(d) == 0:
         fail(f"no settled ticks: every task segment is shorter than --settle {args.settle}")
@@ -195,7 +194,7 @@ def main():
         print(f"class_separation {np.mean(unique):.4f}")
     if len(tasks) > 1:
         changes = []
-        for r in raw:  # per file, like the mask
+        for r in parts:  # per file, like the mask
             changes += change_response(r[:, 0], r[:, 1], r[:, 3],
                                        r[:, 2].astype(int) if several else None,
                                        args.settle, zmean.min(), zmean.max())
