@@ -142,9 +142,10 @@ int run(int argc, char** argv) {
     std::printf("\n");
     if (velocity) {
       std::printf("  velocity error after settling %.3f m/s; %d goals, %.0f%% reached within "
-                  "%.1f m/s after %.1f ticks on average\n",
+                  "%.1f m/s after %.1f ticks on average; %.1f%% of the ticks after settling "
+                  "within it\n",
                   s.velocity_error, s.changes, 100 * s.settled_fraction, config.eval.tolerance,
-                  s.settle_ticks);
+                  s.settle_ticks, 100 * s.within_fraction);
     }
     if (config.env.tasks.mixed()) {
       for (const auto& b : s.base_tasks) {

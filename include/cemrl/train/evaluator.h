@@ -25,6 +25,9 @@ struct EvalStats {
   double mean_return = 0.0;
   // Velocity tasks only (NaN otherwise):
   double velocity_error = 0.0;  // mean |v - v_goal|, ticks right after a change left out
+  // Share of those ticks within tolerance of the goal: a goal reached once and then lost
+  // (held just outside tolerance) still counts as settled, this shows it.
+  double within_fraction = 0.0;
   double settle_ticks = 0.0;    // mean ticks after a change until within tolerance
   double settled_fraction = 0.0;  // changes (and episode starts) that settled at all
   int changes = 0;              // changes to a velocity task (episode starts count as one)

@@ -45,7 +45,7 @@ EvalStats Evaluator::run(int episodes, const TriggerConfig& trigger, uint64_t se
     stats.base_tasks.push_back(b);
   }
   double total_return = 0, error_sum = 0, settle_sum = 0;
-  long error_count = 0;
+  long error_count = 0, within_count = 0;
   int settled = 0;
   for (int e = 0; e < episodes; ++e) {
     const Transition* t = &env.reset(seed + e);
@@ -114,6 +114,7 @@ EvalStats Evaluator::run(int episodes, const TriggerConfig& trigger, uint64_t se
       if (since_change > config_.eval.exclude_after_change) {
         error_sum += err;
         ++error_count;
+        if (err < config_.eval.tolerance) ++within_count;
       }
     }
     total_return += episode_return;
@@ -125,6 +126,7 @@ EvalStats Evaluator::run(int episodes, const TriggerConfig& trigger, uint64_t se
   const double nan = std::numeric_limits<double>::quiet_NaN();
   stats.mean_return = stats.episodes ? total_return / stats.episodes : nan;
   stats.velocity_error = velocity && error_count ? error_sum / error_count : nan;
+  stats.within_fraction = velocity && error_count ? double(within_count) / error_count : nan;
   stats.settle_ticks = velocity && settled ? settle_sum / settled : nan;
   stats.settled_fraction = velocity && stats.changes ? double(settled) / stats.changes : nan;
   return stats;

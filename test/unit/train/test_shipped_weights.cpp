@@ -1,6 +1,7 @@
 // What weights/ promises a user: every shipped model loads with the config next to it,
-// the walker2d model walks and the hopper hops (both robots fall within a few dozen steps
-// without them), and the continual-direction cheetah turns back at its landmark.
+// the demo cheetah holds the goals it is switched to, the walker2d model walks and the
+// hopper hops (both robots fall within a few dozen steps without them), and the
+// continual-direction cheetah turns back at its landmark.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -101,6 +102,23 @@ void expectStaysUpAndMovesForward(const std::string& name, int min_steps, double
 // At 392k training steps the walker lived 625 of 800 steps on average; it tracks its goal
 // only loosely (0.66 m/s off after settling), so the check is on walking, and the tracking
 // error is printed.
+// The demo's promise: after each goal change inside an episode the cheetah gets to the
+// goal and stays there, not just touches it once.
+TEST(ShippedWeights, DemoCheetahHoldsItsGoalsAfterChanges) {
+  auto model = CemrlModel::load(packageDir() + "/weights/cheetah_non_stationary_vel/model.ckpt");
+  Evaluator evaluator(model->config(), *model);
+  const EvalStats s = evaluator.run(10, true, 1000000);
+  std::printf("10 test episodes with changes: return %.1f, |v - goal| %.3f m/s after settling, "
+              "%.1f%% of those ticks within %.1f m/s, %d goals, %.0f%% reached\n",
+              s.mean_return, s.velocity_error, 100 * s.within_fraction,
+              model->config().eval.tolerance, s.changes, 100 * s.settled_fraction);
+  EXPECT_GT(s.changes, 3) << "episodes with goal changes inside";
+  EXPECT_LT(s.velocity_error, 0.15);
+  EXPECT_GE(s.within_fraction, 0.9);
+  EXPECT_LE(s.within_fraction, 1.0);
+  EXPECT_GE(s.settled_fraction, 0.9);
+}
+
 TEST(ShippedWeights, WalkerWalks) {
   expectStaysUpAndMovesForward("walker2d_non_stationary_vel", 300, 0.5);
 }
