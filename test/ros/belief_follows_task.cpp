@@ -31,10 +31,10 @@ constexpr int kSegment = 250;  // ticks per goal (12.5 s of sim time): slowing d
 constexpr int kPlateau = 50;   // last ticks of a segment that define its level
 // The context holds T = 10 transitions. Slow -> fast is crossed at once (the reward
 // drops). Fast -> slow can be slow: while the robot still runs faster than the new goal
-// the belief need not sit between the two levels (the shipped model's z leaves the
-// goals' scale on the fast side until the policy has slowed down, docs/results.md),
-// which took 0 to 64 ticks with earlier shipped models (14 to 28 with the one shipped
-// now). Both are bounded, the second loosely (6 s of sim time).
+// the belief need not sit between the two levels (one earlier shipped model's z left
+// the goals' scale on the fast side until its policy had slowed down, docs/results.md),
+// which took 0 to 64 ticks with earlier shipped models (0 with the one shipped now).
+// Both are bounded, the second loosely (6 s of sim time).
 constexpr int kMaxCrossTicksUp = 10;
 constexpr int kMaxCrossTicksDown = 120;
 constexpr double kPatience = 60.0;  // s, generous for a loaded CI machine

@@ -54,15 +54,12 @@ reconstruction:
 sac:
   hidden: [300, 300, 300]
   lr: 3.0e-4
-  q_lr: 1.0e-3                # tried: critics at 3.3x the released rate up to 100k,
-  q_lr_final: 3.0e-4          # then down to it by 180k
-  q_lr_anneal_steps: [100000, 180000]
   gamma: 0.99
   tau: 5.0e-3
   # target_entropy: -6        # default: -action dimension
 train:
   epochs: 80
-  seed: 2
+  seed: 1
   threads: 2                  # SAC and ELBO updates: 1 or 2 threads, the same result
   buffer_capacity: 1000000
   collect_episodes: 4          # per epoch, each on a random training task (released: 20)
