@@ -99,9 +99,6 @@ void expectStaysUpAndMovesForward(const std::string& name, int min_steps, double
   }
 }
 
-// At 392k training steps the walker lived 625 of 800 steps on average; it tracks its goal
-// only loosely (0.66 m/s off after settling), so the check is on walking, and the tracking
-// error is printed.
 // The demo's promise: after each goal change inside an episode the cheetah gets to the
 // goal and stays there, not just touches it once. The shipped model holds 99.8 % of
 // these ticks; one shipped before it (96.1 %) stalled 0.3 m/s below goals of 1.0-1.4 m/s
@@ -121,6 +118,9 @@ TEST(ShippedWeights, DemoCheetahHoldsItsGoalsAfterChanges) {
   EXPECT_GE(s.settled_fraction, 0.9);
 }
 
+// At 392k training steps the walker lived 625 of 800 steps on average; it tracks its goal
+// only loosely (0.66 m/s off after settling), so the check is on walking, and the tracking
+// error is printed.
 TEST(ShippedWeights, WalkerWalks) {
   expectStaysUpAndMovesForward("walker2d_non_stationary_vel", 300, 0.5);
 }
