@@ -107,13 +107,13 @@ def change_response(episode, task, z, cls, settle, lo, hi):
     to its level when the belief never gets there within the segment."""
     width = hi - lo
     near, margin = 0.10 * width, 0.05 * width
-    starts = [i for i in range(1, len(task))
-              if episode[i] == episode[i - 1] and task[i] != task[i - 1]]
+    # Segment starts: every episode start and every task change, then the end.
+    cuts = np.flatnonzero((episode[1:] != episode[:-1]) | (task[1:] != task[:-1])) + 1
+    bounds = np.concatenate(([0], cuts, [len(task)]))
     out = []
-    for i in starts:
-        end = i
-        while end < len(task) and episode[end] == episode[i] and task[end] == task[i]:
-            end += 1
+    for i, end in zip(bounds[:-1], bounds[1:]):
+        if i == 0 or episode[i] != episode[i - 1]:
+            continue  # an episode start, no change
         if end - i <= settle:
             continue  # too short to have a settled level
         way = "up" if task[i] > task[i - 1] else "down"
