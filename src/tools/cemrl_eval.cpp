@@ -45,7 +45,7 @@ int run(int argc, char** argv) {
   std::string checkpoint, trace_path, ablation = "config";
   int episodes = 5;
   bool no_switch = false;
-  uint64_t seed = 1000000;
+  uint64_t seed = cemrl::kDefaultEvalSeed;
   double noise_std = 5.0;
   int few_shot_episodes = 0;
   app.add_option("--checkpoint", checkpoint, "model.ckpt or checkpoint.ckpt")->required();

@@ -43,6 +43,11 @@ struct EvalTick {
   const Eigen::VectorXf* policy_z = nullptr;  // the z the policy saw: belief z, ablated
 };
 
+// First episode seed of cemrl_eval's default evaluation and of the trainer's per-epoch one
+// with task switches: numbers from either, and from tests that use it, are the same
+// episodes.
+inline constexpr uint64_t kDefaultEvalSeed = 1000000;
+
 // Evaluates a model zero-shot: deterministic policy (unless setStochastic), empty context
 // at episode start, the belief inferred at every tick from the last T transitions, on the
 // test tasks (unless setTaskSplit).

@@ -246,7 +246,7 @@ EpochLog CemrlTrainer::update(double collect_return, double collect_seconds) {
   if (config_.eval.episodes > 0 && log.epoch % config_.eval.every == 0) {
     Evaluator evaluator(config_, *model_);
     // Evaluation seeds are fixed across epochs: learning curves compare like with like.
-    log.eval_switch = evaluator.run(config_.eval.episodes, true, 1000000);
+    log.eval_switch = evaluator.run(config_.eval.episodes, true, kDefaultEvalSeed);
     log.eval_fixed = evaluator.run(config_.eval.episodes, false, 2000000);
     if (pearl()) {
       FewShotEvaluator few_shot(config_, *model_);

@@ -59,7 +59,7 @@ std::vector<EpisodeStats> runEpisodes(const std::string& name, int episodes) {
   std::map<int, EpisodeStats> stats;
   std::map<int, int> since_change;
   std::map<int, double> last_goal;
-  evaluator.run(episodes, false, 1000000, [&](const EvalTick& tick) {
+  evaluator.run(episodes, false, kDefaultEvalSeed, [&](const EvalTick& tick) {
     const Transition& t = *tick.transition;
     if (t.reset) return;
     const int e = tick.episode;
@@ -106,7 +106,7 @@ void expectStaysUpAndMovesForward(const std::string& name, int min_steps, double
 TEST(ShippedWeights, DemoCheetahHoldsItsGoalsAfterChanges) {
   auto model = CemrlModel::load(packageDir() + "/weights/cheetah_non_stationary_vel/model.ckpt");
   Evaluator evaluator(model->config(), *model);
-  const EvalStats s = evaluator.run(10, true, 1000000);
+  const EvalStats s = evaluator.run(10, true, kDefaultEvalSeed);
   std::printf("10 test episodes with changes: return %.1f, |v - goal| %.3f m/s after settling, "
               "%.1f%% of those ticks within %.1f m/s, %d goals, %.0f%% reached\n",
               s.mean_return, s.velocity_error, 100 * s.within_fraction,
@@ -146,7 +146,7 @@ TEST(ShippedWeights, ContinualCheetahTurnsBackAtTheLandmark) {
   std::map<double, Side> sides;  // by direction, over both episodes
   std::map<int, int> since_flip;
   std::map<int, double> direction;
-  evaluator.run(2, config.env.trigger, 1000000, [&](const EvalTick& tick) {
+  evaluator.run(2, config.env.trigger, kDefaultEvalSeed, [&](const EvalTick& tick) {
     const Transition& t = *tick.transition;
     if (t.reset) return;
     const int e = tick.episode;
