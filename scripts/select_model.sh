@@ -5,11 +5,18 @@
 # RUN_DIR   a cemrl_train output with models/model_<epoch>.ckpt
 # EPISODES  per model, with the task fixed and with task changes inside episodes (50)
 # JOBS      models evaluated at once, one cemrl_eval process each (CEMRL_JOBS, else 1)
-# Prints one line per model (epoch, env steps, both mean returns, their mean, the file),
-# writes them to RUN_DIR/models/selection.txt and names the model with the highest mean
+# Prints one line per model (epoch, env steps, both mean returns, their mean, the held
+# share, the file), writes them to RUN_DIR/models/selection.txt and names the best model
 # last. The table is the same for any JOBS: each model's evaluation is seeded by its
 # episodes alone. CEMRL_EVAL names the cemrl_eval to run (default: the workspace's,
 # $CEMRL_WS or .ws).
+# The held share ("-" where not measured: no velocity goals, or no segment outlasts
+# eval.exclude_after_change) is cemrl_eval's percentage of the ticks
+# after settling within the tolerance of the goal, on the episodes with changes. The best
+# model is the highest mean among those holding at least CEMRL_MIN_HELD percent (99), or,
+# where none does, the highest mean of all, with a warning. Why: a model can score well
+# and still stall below some goals after a change (docs/results.md, the schedule's seed 2
+# pick: 96.0 % held on the training tasks against 99.2 % for the shipped one).
 # The deterministic policy's return moves a lot from one epoch to the next (see
 # docs/results.md), so the last epoch is not always a good one to ship.
 set -euo pipefail
@@ -23,6 +30,9 @@ episodes=${2:-50}
 jobs=${3:-${CEMRL_JOBS:-1}}
 [[ $episodes =~ ^[1-9][0-9]*$ ]] || { echo "EPISODES must be a positive integer, got '$episodes'; $usage" >&2; exit 1; }
 [[ $jobs =~ ^[1-9][0-9]*$ ]] || { echo "JOBS must be a positive integer, got '$jobs'; $usage" >&2; exit 1; }
+min_held=${CEMRL_MIN_HELD:-99}
+[[ $min_held =~ ^[0-9]+(\.[0-9]+)?$ ]] && awk -v h="$min_held" 'BEGIN {exit !(h <= 100)}' ||
+  { echo "CEMRL_MIN_HELD must be a percentage from 0 to 100, got '$min_held'" >&2; exit 1; }
 eval_bin=${CEMRL_EVAL:-$ws/devel/lib/cemrl_ros/cemrl_eval}
 [ -x "$eval_bin" ] || { echo "no $eval_bin: run scripts/cemrl.sh build first" >&2; exit 1; }
 # `|| true`: without models/ find fails, and pipefail would end the script unexplained.
@@ -36,19 +46,27 @@ trap 'kill $(jobs -p) 2>/dev/null || true; rm -rf "$work"' EXIT
 mean_return() {  # cemrl_eval's output -> its mean return
   awk '/mean return/ {print $NF}'
 }
+held_share() {  # cemrl_eval's output -> its held percentage, or - without one
+  local h
+  h=$(sed -nE 's/.*; ([0-9.]+|nan)% of the ticks after settling within it.*/\1/p')
+  [ "$h" = nan ] && h=""  # segments no longer than the settling time: nothing measured
+  echo "${h:--}"
+}
 score() {  # model, index -> the model's table line in $work/index
-  local m=$1 fixed_out epoch steps fixed switching
+  local m=$1 fixed_out switching_out epoch steps fixed switching held
   fixed_out=$("$eval_bin" --checkpoint "$m" --episodes "$episodes" --tasks train --no-switch)
   epoch=$(head -n 1 <<<"$fixed_out" | sed -E 's/.*epoch ([0-9]+)\).*/\1/')
   steps=$(head -n 1 <<<"$fixed_out" | sed -E 's/.*, ([0-9]+) env steps.*/\1/')
   fixed=$(mean_return <<<"$fixed_out")
-  switching=$("$eval_bin" --checkpoint "$m" --episodes "$episodes" --tasks train | mean_return)
-  awk -v e="$epoch" -v s="$steps" -v f="$fixed" -v w="$switching" -v m="$m" \
-    'BEGIN {printf "%d %d %.1f %.1f %.1f %s\n", e, s, f, w, (f + w) / 2, m}' >"$work/$2.tmp"
+  switching_out=$("$eval_bin" --checkpoint "$m" --episodes "$episodes" --tasks train)
+  switching=$(mean_return <<<"$switching_out")
+  held=$(held_share <<<"$switching_out")
+  awk -v e="$epoch" -v s="$steps" -v f="$fixed" -v w="$switching" -v h="$held" -v m="$m" \
+    'BEGIN {printf "%d %d %.1f %.1f %.1f %s %s\n", e, s, f, w, (f + w) / 2, h, m}' >"$work/$2.tmp"
   mv "$work/$2.tmp" "$work/$2"
 }
 
-echo "# cemrl_eval --tasks train --episodes $episodes: epoch env_steps fixed switching mean file" >"$work/table"
+echo "# cemrl_eval --tasks train --episodes $episodes: epoch env_steps fixed switching mean held% file" >"$work/table"
 printed=0
 flush() {  # prints the finished lines that follow the printed ones, in epoch order
   while [ $printed -lt ${#models[@]} ] && [ -f "$work/$printed" ]; do
@@ -72,5 +90,14 @@ while [ $running -gt 0 ]; do
   flush
 done
 mv "$work/table" "$out"
-best=$(grep -v '^#' "$out" | sort -k5 -g -r | head -n 1 | cut -d' ' -f6)
-echo "best: $best (written to $out)"
+# Holding models first ("-": no velocity goal to hold), then by mean; the stable sort
+# keeps the earlier epoch on a tie.
+best_line=$(grep -v '^#' "$out" | awk -v h="$min_held" '{print ($6 == "-" || $6 >= h ? 1 : 0), $0}' |
+  sort -s -k1,1nr -k6,6gr | head -n 1)
+if [ "${best_line%% *}" = 0 ]; then
+  echo "warning: no model holds its goals on at least $min_held% of the ticks after settling;" \
+    "naming the best mean return of all" >&2
+fi
+read -r _ _ _ _ _ _ best_held best <<<"$best_line"
+[ "$best_held" = - ] && held_text="" || held_text="held $best_held%, "
+echo "best: $best (${held_text}written to $out)"

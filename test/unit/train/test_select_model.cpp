@@ -1,8 +1,11 @@
 // scripts/select_model.sh on a real run: it evaluates every kept model in epoch order
-// with the built cemrl_eval, writes its table and names the best line's file, the same
-// table with models evaluated side by side; without kept models it stops with a message.
+// with the built cemrl_eval, writes its table and names the best line's file (the best
+// mean among the models that hold their goals on CEMRL_MIN_HELD percent of the ticks,
+// else the best mean of all with a warning), the same table with models evaluated side
+// by side; without kept models or with a bad setting it stops with a message.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -20,9 +23,10 @@ namespace {
 
 std::string siblingEval() { return siblingProgram("cemrl_eval"); }
 
-std::string selectModel(const std::string& dir, int& status, int jobs = 1) {
-  return runCommand("CEMRL_EVAL=" + siblingEval() + " " + packageDir() + "/scripts/select_model.sh " +
-                        dir + " 2 " + std::to_string(jobs) + " 2>&1",
+std::string selectModel(const std::string& dir, int& status, int jobs = 1,
+                        const std::string& env = "") {
+  return runCommand(env + " CEMRL_EVAL=" + siblingEval() + " " + packageDir() +
+                        "/scripts/select_model.sh " + dir + " 2 " + std::to_string(jobs) + " 2>&1",
                     status);
 }
 
@@ -36,13 +40,27 @@ std::string readFile(const std::string& path) {
 struct Row {
   int epoch = 0;
   long steps = 0;
-  double fixed = 0, switching = 0, mean = 0;
+  double fixed = 0, switching = 0, mean = 0, held = 0;
   std::string file;
 };
 
+// The row select_model.sh must name for a CEMRL_MIN_HELD of min_held: the first of the
+// highest mean among those holding at least min_held, else among all.
+const Row& expectedBest(const std::vector<Row>& rows, double min_held, bool& any_holds) {
+  const Row* best = nullptr;
+  any_holds = false;
+  for (const Row& r : rows) any_holds = any_holds || r.held >= min_held;
+  for (const Row& r : rows) {
+    if (any_holds && r.held < min_held) continue;
+    if (!best || r.mean > best->mean) best = &r;
+  }
+  return *best;
+}
+
 TEST(SelectModel, RanksEveryKeptModelInEpochOrderAndNamesTheBest) {
   ASSERT_TRUE(std::filesystem::exists(siblingEval())) << siblingEval();
-  CemrlConfig config = CemrlConfig::fromText(kTinyConfig);
+  // Goals held for 10-20 ticks: the held share needs ticks after exclude_after_change.
+  CemrlConfig config = CemrlConfig::fromText(tinyConfigWith("eval", "exclude_after_change: 2"));
   config.train.epochs = 11;  // kept 9, 10, 11: epoch order is not the names' order
   const std::string dir = testing::TempDir() + "cemrl_select_model";
   std::filesystem::remove_all(dir);
@@ -58,16 +76,16 @@ TEST(SelectModel, RanksEveryKeptModelInEpochOrderAndNamesTheBest) {
   std::string line;
   std::getline(table, line);
   EXPECT_EQ(line.rfind("# cemrl_eval --tasks train --episodes 2", 0), 0u) << line;
+  EXPECT_NE(line.find("mean held% file"), std::string::npos) << line;
   std::vector<Row> rows;
   while (std::getline(table, line)) {
     std::istringstream in(line);
     Row r;
-    in >> r.epoch >> r.steps >> r.fixed >> r.switching >> r.mean >> r.file;
-    ASSERT_TRUE(in) << line;
+    in >> r.epoch >> r.steps >> r.fixed >> r.switching >> r.mean >> r.held >> r.file;
+    ASSERT_TRUE(in) << line;  // a velocity task: a number, not "-"
     rows.push_back(r);
   }
   ASSERT_EQ(rows.size(), 3u) << out;
-  const Row* best = &rows[0];
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const int epoch = 9 + static_cast<int>(i);
     EXPECT_EQ(rows[i].epoch, epoch);
@@ -75,16 +93,94 @@ TEST(SelectModel, RanksEveryKeptModelInEpochOrderAndNamesTheBest) {
     EXPECT_EQ(rows[i].file, dir + "/models/model_" + std::to_string(epoch) + ".ckpt");
     EXPECT_NEAR(rows[i].mean, 0.5 * (rows[i].fixed + rows[i].switching), 0.051);
     EXPECT_LT(rows[i].fixed, 0.0);  // velocity tracking: every return is negative
-    if (rows[i].mean > best->mean) best = &rows[i];
+    EXPECT_GE(rows[i].held, 0.0);
+    EXPECT_LE(rows[i].held, 100.0);
   }
-  EXPECT_NE(out.find("best: " + best->file), std::string::npos) << out;
+  bool any_holds = false;
+  const Row& best = expectedBest(rows, 99.0, any_holds);
+  EXPECT_NE(out.find("best: " + best.file + " (held "), std::string::npos) << out;
+  EXPECT_EQ(out.find("warning: no model holds") != std::string::npos, !any_holds) << out;
 
   // Three models on two jobs: one waits for a free job, and the lines keep epoch order.
   const std::string table1 = readFile(dir + "/models/selection.txt");
-  const std::string out2 = selectModel(dir, status, 2);
+  const std::string out2 = selectModel(dir, status, 2);  // the default threshold again
   ASSERT_EQ(status, 0) << out2;
   EXPECT_EQ(readFile(dir + "/models/selection.txt"), table1);
   EXPECT_EQ(out2, out);
+}
+
+// A stand-in for cemrl_eval that prints, per model file, the lines select_model.sh reads:
+// the ranking rule is checked on returns and held shares chosen to tell the rules apart.
+std::string writeFakeEval(const std::string& dir) {
+  const std::string path = dir + "/fake_eval.sh";
+  std::ofstream out(path);
+  out << R"SH(#!/bin/bash
+# model file -> "epoch fixed switching held" ("none": no velocity line, as for direction)
+declare -A row=([model_1.ckpt]="1 -90 -110 95.0" [model_2.ckpt]="2 -110 -130 99.5"
+                [model_3.ckpt]="3 -100 -120 99.0" [model_4.ckpt]="4 -120 -140 100.0"
+                [model_5.ckpt]="5 -80 -100 nan")
+read -r epoch fixed switching held <<<"${row[$(basename "$2")]}"
+echo "checkpoint $2 (version 9, $((epoch * 1000)) env steps, epoch $epoch)"
+return=$switching
+[[ " $* " == *" --no-switch "* ]] && return=$fixed
+echo "as configured (none)         mean return $return"
+[ "$held" = none ] || echo "  velocity error after settling 0.1 m/s; 7 goals, 100% reached within 0.3 m/s after 9.0 ticks on average; $held% of the ticks after settling within it"
+)SH";
+  out.close();
+  std::filesystem::permissions(path, std::filesystem::perms::owner_all);
+  return path;
+}
+
+std::string selectWithFakeEval(const std::string& dir, const std::string& min_held,
+                               int& status) {
+  return runCommand((min_held.empty() ? "" : "CEMRL_MIN_HELD=" + min_held) + " CEMRL_EVAL=" +
+                        dir + "/fake_eval.sh " + packageDir() + "/scripts/select_model.sh " +
+                        dir + " 2 2>&1",
+                    status);
+}
+
+TEST(SelectModel, NamesTheBestReturnAmongTheModelsThatHoldTheirGoals) {
+  const std::string dir = testing::TempDir() + "cemrl_select_model_held_rule";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir + "/models");
+  writeFakeEval(dir);
+  for (int e = 1; e <= 4; ++e) std::ofstream(dir + "/models/model_" + std::to_string(e) + ".ckpt");
+  const std::string model = dir + "/models/model_";
+  // min_held -> the model named: 99 by default, met exactly by epoch 3.
+  const std::vector<std::pair<std::string, int>> cases = {
+      {"", 3}, {"99.5", 2}, {"100", 4}, {"0", 1}, {"95", 1}};
+  for (const auto& [min_held, epoch] : cases) {
+    int status = 0;
+    const std::string out = selectWithFakeEval(dir, min_held, status);
+    ASSERT_EQ(status, 0) << out;
+    EXPECT_NE(out.find("best: " + model + std::to_string(epoch) + ".ckpt (held "),
+              std::string::npos)
+        << "CEMRL_MIN_HELD=" << min_held << "\n" << out;
+    EXPECT_EQ(out.find("warning"), std::string::npos) << out;
+  }
+  EXPECT_NE(readFile(dir + "/models/selection.txt").find("3 3000 -100.0 -120.0 -110.0 99.0 "),
+            std::string::npos);
+
+  // None holds enough: the best return of all, with a warning that says so.
+  std::filesystem::remove(dir + "/models/model_2.ckpt");
+  std::filesystem::remove(dir + "/models/model_3.ckpt");
+  std::filesystem::remove(dir + "/models/model_4.ckpt");
+  int status = 0;
+  std::string out = selectWithFakeEval(dir, "", status);
+  ASSERT_EQ(status, 0) << out;
+  EXPECT_NE(out.find("warning: no model holds its goals on at least 99% of the ticks"),
+            std::string::npos)
+      << out;
+  EXPECT_NE(out.find("best: " + model + "1.ckpt (held 95.0%"), std::string::npos) << out;
+
+  // Nothing measured (no goal outlasts the settling time) is not a failure to hold.
+  std::ofstream(dir + "/models/model_5.ckpt");
+  out = selectWithFakeEval(dir, "", status);
+  ASSERT_EQ(status, 0) << out;
+  EXPECT_NE(readFile(dir + "/models/selection.txt").find("5 5000 -80.0 -100.0 -90.0 - "),
+            std::string::npos);
+  EXPECT_NE(out.find("best: " + model + "5.ckpt (written to"), std::string::npos) << out;
+  EXPECT_EQ(out.find("warning"), std::string::npos) << out;
 }
 
 TEST(SelectModel, WithoutKeptModelsStopsWithAMessage) {
@@ -106,6 +202,20 @@ TEST(SelectModel, RefusesAJobCountThatIsNotAPositiveInteger) {
   const std::string out = selectModel(dir, status, 0);
   EXPECT_NE(status, 0);
   EXPECT_NE(out.find("JOBS must be a positive integer, got '0'"), std::string::npos) << out;
+}
+
+TEST(SelectModel, RefusesAHeldThresholdThatIsNotAPercentage) {
+  const std::string dir = testing::TempDir() + "cemrl_select_model_held";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  for (const std::string bad : {"101", "-5", "ninety"}) {
+    int status = 0;
+    const std::string out = selectModel(dir, status, 1, "CEMRL_MIN_HELD=" + bad);
+    EXPECT_NE(status, 0);
+    EXPECT_NE(out.find("CEMRL_MIN_HELD must be a percentage from 0 to 100, got '" + bad + "'"),
+              std::string::npos)
+        << out;
+  }
 }
 
 }  // namespace
