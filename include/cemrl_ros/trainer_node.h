@@ -15,11 +15,13 @@
 //   ~min_transitions (int, 1000)      transitions before the first update
 //   ~max_updates (int, 0)             stop updating after this many (0: no limit)
 //   ~progress_period (double, 10.0)   s between progress lines in the log
+//   ~initial_checkpoint (bool, false) a fresh run writes and announces its untrained
+//                                     model at start (a sampling policy's first data)
 // Topics: subscribes each of ~transition_topics (cemrl_ros/Transition); publishes
 //   `checkpoint` (cemrl_ros/CheckpointInfo, latched) after every checkpoint.
 // Services: ~save_checkpoint (cemrl_ros/SaveCheckpoint).
 // Diagnostics: updates, env steps, received / rejected / skipped transitions, corrupt bag
-//   messages (refused before decoding, see bag_transition.h), ETA.
+//   messages (refused before decoding, see bag_transition.h).
 
 #include <atomic>
 #include <condition_variable>
