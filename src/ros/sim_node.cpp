@@ -59,9 +59,9 @@ SimNode::SimNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh)
   if (!(rate_ > 0) || !(action_timeout_ > 0) || !(action_hold_ > 0)) {
     throw std::invalid_argument("~rate, ~action_timeout and ~action_hold must be > 0");
   }
-  // With ~publish_clock (default /use_sim_time) the stamps are the simulated time itself; otherwise simulated
-  // time is laid onto the wall clock from the node's start, so tf and rosbag see
-  // plausible, still monotonic stamps.
+  // With ~publish_clock (default /use_sim_time) the stamps are the simulated time
+  // itself; otherwise simulated time is laid onto the wall clock from the node's start,
+  // so tf and rosbag see plausible, still monotonic stamps.
   time_origin_ = publish_clock_ ? ros::Time(0) : ros::Time(ros::WallTime::now().toSec());
 
   ros::NodeHandle qnh(nh_), qpnh(pnh_);
