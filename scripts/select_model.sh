@@ -6,17 +6,22 @@
 # EPISODES  per model, with the task fixed and with task changes inside episodes (50)
 # JOBS      models evaluated at once, one cemrl_eval process each (CEMRL_JOBS, else 1)
 # Prints one line per model (epoch, env steps, both mean returns, their mean, the held
-# share, the file), writes them to RUN_DIR/models/selection.txt and names the best model
+# share, the classes, the file), writes them to RUN_DIR/models/selection.txt and names the best model
 # last. The table is the same for any JOBS: each model's evaluation is seeded by its
 # episodes alone. CEMRL_EVAL names the cemrl_eval to run (default: the workspace's,
 # $CEMRL_WS or .ws).
 # The held share ("-" where not measured: no velocity goals, or no segment outlasts
 # eval.exclude_after_change) is cemrl_eval's percentage of the ticks
-# after settling within the tolerance of the goal, on the episodes with changes. The best
-# model is the highest mean among those holding at least CEMRL_MIN_HELD percent (99), or,
-# where none does, the highest mean of all, with a warning. Why: a model can score well
-# and still stall below some goals after a change (docs/results.md, the schedule's seed 2
-# pick: 96.0 % held on the training tasks against 99.2 % for the shipped one).
+# after settling within the tolerance of the goal, on the episodes with changes. The
+# classes (direction tasks with several classes; "-" for others) are cemrl_eval's verdict
+# on the same episodes: "separated" when the directions mostly take different classes,
+# "merged" when they share one. The best model is the highest mean among those holding at
+# least CEMRL_MIN_HELD percent (99) whose classes are not merged, or, where none is, the
+# highest mean of all, with a warning. Why: a model can score well and still stall below
+# some goals after a change (docs/results.md, the schedule's seed 2 pick: 96.0 % held on
+# the training tasks against 99.2 % for the shipped one), or run both directions on one
+# class (the direction model shipped before: 97 % of ticks on their direction's class,
+# merged).
 # The deterministic policy's return moves a lot from one epoch to the next (see
 # docs/results.md), so the last epoch is not always a good one to ship.
 set -euo pipefail
@@ -46,6 +51,11 @@ trap 'kill $(jobs -p) 2>/dev/null || true; rm -rf "$work"' EXIT
 mean_return() {  # cemrl_eval's output -> its mean return
   awk '/mean return/ {print $NF}'
 }
+classes() {  # cemrl_eval's output -> separated, merged, or - without a verdict
+  local c
+  c=$(sed -nE 's/.*; classes (separated|merged)$/\1/p')
+  echo "${c:--}"
+}
 held_share() {  # cemrl_eval's output -> its held percentage, or - without one
   local h
   h=$(sed -nE 's/.*; ([0-9.]+|nan)% of the ticks after settling within it.*/\1/p')
@@ -53,7 +63,7 @@ held_share() {  # cemrl_eval's output -> its held percentage, or - without one
   echo "${h:--}"
 }
 score() {  # model, index -> the model's table line in $work/index
-  local m=$1 fixed_out switching_out epoch steps fixed switching held
+  local m=$1 fixed_out switching_out epoch steps fixed switching held cls
   fixed_out=$("$eval_bin" --checkpoint "$m" --episodes "$episodes" --tasks train --no-switch)
   epoch=$(head -n 1 <<<"$fixed_out" | sed -E 's/.*epoch ([0-9]+)\).*/\1/')
   steps=$(head -n 1 <<<"$fixed_out" | sed -E 's/.*, ([0-9]+) env steps.*/\1/')
@@ -61,12 +71,14 @@ score() {  # model, index -> the model's table line in $work/index
   switching_out=$("$eval_bin" --checkpoint "$m" --episodes "$episodes" --tasks train)
   switching=$(mean_return <<<"$switching_out")
   held=$(held_share <<<"$switching_out")
-  awk -v e="$epoch" -v s="$steps" -v f="$fixed" -v w="$switching" -v h="$held" -v m="$m" \
-    'BEGIN {printf "%d %d %.1f %.1f %.1f %s %s\n", e, s, f, w, (f + w) / 2, h, m}' >"$work/$2.tmp"
+  cls=$(classes <<<"$switching_out")
+  awk -v e="$epoch" -v s="$steps" -v f="$fixed" -v w="$switching" -v h="$held" -v c="$cls" \
+    -v m="$m" 'BEGIN {printf "%d %d %.1f %.1f %.1f %s %s %s\n", e, s, f, w, (f + w) / 2, h, c, m}' \
+    >"$work/$2.tmp"
   mv "$work/$2.tmp" "$work/$2"
 }
 
-echo "# cemrl_eval --tasks train --episodes $episodes: epoch env_steps fixed switching mean held% file" >"$work/table"
+echo "# cemrl_eval --tasks train --episodes $episodes: epoch env_steps fixed switching mean held% classes file" >"$work/table"
 printed=0
 flush() {  # prints the finished lines that follow the printed ones, in epoch order
   while [ $printed -lt ${#models[@]} ] && [ -f "$work/$printed" ]; do
@@ -90,14 +102,17 @@ while [ $running -gt 0 ]; do
   flush
 done
 mv "$work/table" "$out"
-# Holding models first ("-": no velocity goal to hold), then by mean; the stable sort
-# keeps the earlier epoch on a tie.
-best_line=$(grep -v '^#' "$out" | awk -v h="$min_held" '{print ($6 == "-" || $6 >= h ? 1 : 0), $0}' |
+# Eligible models first (held: "-" or at least min_held; classes not merged), then by
+# mean; the stable sort keeps the earlier epoch on a tie.
+best_line=$(grep -v '^#' "$out" |
+  awk -v h="$min_held" '{print (($6 == "-" || $6 >= h) && $7 != "merged" ? 1 : 0), $0}' |
   sort -s -k1,1nr -k6,6gr | head -n 1)
 if [ "${best_line%% *}" = 0 ]; then
-  echo "warning: no model holds its goals on at least $min_held% of the ticks after settling;" \
-    "naming the best mean return of all" >&2
+  echo "warning: no model holds its goals on at least $min_held% of the ticks after settling" \
+    "with classes not merged; naming the best mean return of all" >&2
 fi
-read -r _ _ _ _ _ _ best_held best <<<"$best_line"
-[ "$best_held" = - ] && held_text="" || held_text="held $best_held%, "
+read -r _ _ _ _ _ _ best_held best_classes best <<<"$best_line"
+held_text=""
+[ "$best_held" = - ] || held_text="held $best_held%, "
+[ "$best_classes" = - ] || held_text="${held_text}classes $best_classes, "
 echo "best: $best (${held_text}written to $out)"

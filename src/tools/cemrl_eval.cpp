@@ -147,6 +147,18 @@ int run(int argc, char** argv) {
                   s.velocity_error, s.changes, 100 * s.settled_fraction, config.eval.tolerance,
                   s.settle_ticks, 100 * s.within_fraction);
     }
+    if (!s.directions.empty()) {
+      std::printf("  classes after settling:");
+      for (std::size_t i = 0; i < s.directions.size(); ++i) {
+        std::printf("%s direction %+g on class %d (%.1f%%)", i ? "," : "", s.directions[i],
+                    s.direction_class[i], 100 * s.direction_class_share[i]);
+      }
+      std::printf("; %.1f%% of the ticks on their direction's class; %s\n",
+                  100 * s.class_accuracy,
+                  s.directions.size() < 2   ? "one direction only"
+                  : s.classes_separated ? "classes separated"
+                                        : "classes merged");
+    }
     if (config.env.tasks.mixed()) {
       for (const auto& b : s.base_tasks) {
         std::printf("  %-14s %6ld ticks, reward/tick %7.3f, most likely class:",

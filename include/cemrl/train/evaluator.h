@@ -31,6 +31,17 @@ struct EvalStats {
   double settle_ticks = 0.0;    // mean ticks after a change until within tolerance
   double settled_fraction = 0.0;  // changes (and episode starts) that settled at all
   int changes = 0;              // changes to a velocity task (episode starts count as one)
+  // Direction tasks with several encoder classes, over the ticks more than
+  // eval.exclude_after_change after each start and flip: per direction (ascending) the
+  // class most often the most likely one, and the share of that direction's ticks it
+  // has; the share of all those ticks on their direction's class (NaN otherwise); and
+  // whether the directions' classes differ. Merged classes (both directions on one
+  // class) can score well and still leave the task to the state alone.
+  std::vector<double> directions;
+  std::vector<int> direction_class;
+  std::vector<double> direction_class_share;
+  double class_accuracy = 0.0;
+  bool classes_separated = false;
   // One entry per base task of the environment, in config order.
   std::vector<BaseTaskStats> base_tasks;
 };

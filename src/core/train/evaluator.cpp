@@ -1,8 +1,12 @@
 #include "cemrl/train/evaluator.h"
 
+#include <algorithm>
 #include <cmath>
 #include <deque>
 #include <limits>
+#include <map>
+#include <numeric>
+#include <set>
 
 namespace cemrl {
 
@@ -33,6 +37,10 @@ EvalStats Evaluator::run(int episodes, const TriggerConfig& trigger, uint64_t se
   Eigen::VectorXd action(env.actionDim());
   std::mt19937_64 action_rng(0);  // reseeded per episode when stochastic; the mean draws nothing
   const bool velocity = ec.tasks.includes(TaskFamily::GoalVelocity);
+  const int K = config_.encoder.num_classes;
+  const bool direction_classes =
+      !ec.tasks.mixed() && ec.tasks.family == TaskFamily::GoalDirection && K > 1;
+  std::map<double, std::vector<long>> class_ticks;  // direction -> ticks per likeliest class
   Eigen::VectorXf policy_z(D);
   Eigen::RowVectorXf task(1);
 
@@ -67,6 +75,8 @@ EvalStats Evaluator::run(int episodes, const TriggerConfig& trigger, uint64_t se
     std::deque<double> recent;
     Task goal = t->task;
     if (goal.family == TaskFamily::GoalVelocity) ++stats.changes;
+    double direction = goal.params.empty() ? 0.0 : goal.params[0];
+    int since_flip = 0;
     while (!env.episodeOver()) {
       const Belief& belief = inference.infer();
       policy_z = belief.z;
@@ -87,6 +97,17 @@ EvalStats Evaluator::run(int episodes, const TriggerConfig& trigger, uint64_t se
       if (!t->diverged) {
         inference.observe(t->state.cast<float>(), t->action.cast<float>(),
                           static_cast<float>(t->reward), t->next_state.cast<float>());
+      }
+      if (direction_classes) {
+        if (t->task.params[0] != direction) {
+          direction = t->task.params[0];
+          since_flip = 0;
+        }
+        if (++since_flip > config_.eval.exclude_after_change) {
+          std::vector<long>& counts = class_ticks[direction];
+          counts.resize(K, 0);
+          ++counts[belief.most_likely_class];
+        }
       }
       if (!velocity) continue;
       if (t->task.family != goal.family || t->task.params != goal.params) {
@@ -129,6 +150,20 @@ EvalStats Evaluator::run(int episodes, const TriggerConfig& trigger, uint64_t se
   stats.within_fraction = velocity && error_count ? double(within_count) / error_count : nan;
   stats.settle_ticks = velocity && settled ? settle_sum / settled : nan;
   stats.settled_fraction = velocity && stats.changes ? double(settled) / stats.changes : nan;
+  long on_class = 0, class_total = 0;
+  std::set<int> classes;
+  for (const auto& [d, counts] : class_ticks) {
+    const auto top = std::max_element(counts.begin(), counts.end());
+    const long ticks = std::accumulate(counts.begin(), counts.end(), 0L);
+    stats.directions.push_back(d);
+    stats.direction_class.push_back(static_cast<int>(top - counts.begin()));
+    stats.direction_class_share.push_back(double(*top) / ticks);
+    classes.insert(stats.direction_class.back());
+    on_class += *top;
+    class_total += ticks;
+  }
+  stats.class_accuracy = class_total ? double(on_class) / class_total : nan;
+  stats.classes_separated = class_ticks.size() > 1 && classes.size() == class_ticks.size();
   return stats;
 }
 

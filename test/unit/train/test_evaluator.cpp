@@ -1,10 +1,13 @@
 // Evaluator's acting: the deterministic policy by default, samples of the policy with
-// setStochastic (cemrl_eval --stochastic), seeded by run()'s seed; and the task set its
-// episodes draw from (cemrl_eval --tasks).
+// setStochastic (cemrl_eval --stochastic), seeded by run()'s seed; the task set its
+// episodes draw from (cemrl_eval --tasks); and, for direction tasks with several
+// classes, which class each direction takes once settled.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <map>
 #include <set>
 #include <string>
 #include <vector>
@@ -86,6 +89,66 @@ TEST(Evaluator, DrawsFromTheTestTasksUnlessToldTheTrainingTasks) {
   EXPECT_GT(on_train.size(), 1u);
   EXPECT_TRUE(inside(on_train, train));
   EXPECT_FALSE(inside(on_train, test));
+}
+
+// The class statistics against a count of the same ticks made here: per direction the
+// likeliest class of the ticks past exclude_after_change since the last start or flip.
+TEST(Evaluator, ReportsTheClassEachDirectionTakesAfterSettling) {
+  std::string text = tinyConfigWith("encoder", "num_classes: 2");
+  text.replace(text.find("env:\n"), 5, "env:\n  tasks: {family: goal_direction}\n");
+  CemrlConfig config = CemrlConfig::fromText(text);
+  config.eval.episode_length = 60;
+  config.eval.exclude_after_change = 3;
+  config.eval.switching.min_interval_steps = 15;  // flips inside every episode
+  config.eval.switching.max_interval_steps = 25;
+  const std::string dir = testing::TempDir() + "cemrl_evaluator_classes";
+  std::filesystem::remove_all(dir);
+  CemrlTrainer trainer(config, dir);
+  trainer.runEpoch();
+  Evaluator evaluator(config, trainer.model());
+
+  std::map<double, std::map<int, long>> counted;
+  std::map<int, double> direction;
+  std::map<int, int> since;
+  int flips = 0;
+  const EvalStats s = evaluator.run(6, true, 3, [&](const EvalTick& tick) {
+    const int e = tick.episode;
+    const double d = tick.transition->task.params[0];
+    if (!direction.count(e) || direction[e] != d) since[e] = 0;
+    direction[e] = d;
+    if (++since[e] > config.eval.exclude_after_change) ++counted[d][tick.belief->most_likely_class];
+    if (since[e] == 1 && tick.transition->step > 1) ++flips;
+  });
+  EXPECT_GE(flips, 6);
+  ASSERT_EQ(counted.size(), 2u) << "both directions";
+  ASSERT_EQ(s.directions, (std::vector<double>{-1.0, 1.0}));
+  long on_class = 0, total = 0;
+  std::set<int> classes;
+  for (std::size_t i = 0; i < 2; ++i) {
+    const auto& counts = counted[s.directions[i]];
+    long ticks = 0, top = 0;
+    int top_class = -1;
+    for (const auto& [k, n] : counts) {
+      ticks += n;
+      if (n > top) top = n, top_class = k;
+    }
+    EXPECT_EQ(s.direction_class[i], top_class);
+    EXPECT_DOUBLE_EQ(s.direction_class_share[i], double(top) / ticks);
+    classes.insert(top_class);
+    on_class += top;
+    total += ticks;
+  }
+  EXPECT_DOUBLE_EQ(s.class_accuracy, double(on_class) / total);
+  EXPECT_EQ(s.classes_separated, classes.size() == 2);
+
+  // Velocity tasks and one-class models get no class statistics.
+  CemrlConfig velocity = CemrlConfig::fromText(kTinyConfig);
+  CemrlTrainer velocity_trainer(velocity, dir + "_velocity");
+  Evaluator velocity_evaluator(velocity, velocity_trainer.model());
+  const EvalStats v = velocity_evaluator.run(1, true, 3);
+  EXPECT_TRUE(v.directions.empty());
+  EXPECT_TRUE(std::isnan(v.class_accuracy));
+  EXPECT_FALSE(v.classes_separated);
 }
 
 }  // namespace

@@ -1,7 +1,7 @@
 // scripts/select_model.sh on a real run: it evaluates every kept model in epoch order
 // with the built cemrl_eval, writes its table and names the best line's file (the best
-// mean among the models that hold their goals on CEMRL_MIN_HELD percent of the ticks,
-// else the best mean of all with a warning), the same table with models evaluated side
+// mean among the models that hold their goals on CEMRL_MIN_HELD percent of the ticks and
+// whose direction classes did not merge, else the best mean of all with a warning), the same table with models evaluated side
 // by side; without kept models or with a bad setting it stops with a message.
 #include <gtest/gtest.h>
 
@@ -76,13 +76,15 @@ TEST(SelectModel, RanksEveryKeptModelInEpochOrderAndNamesTheBest) {
   std::string line;
   std::getline(table, line);
   EXPECT_EQ(line.rfind("# cemrl_eval --tasks train --episodes 2", 0), 0u) << line;
-  EXPECT_NE(line.find("mean held% file"), std::string::npos) << line;
+  EXPECT_NE(line.find("mean held% classes file"), std::string::npos) << line;
   std::vector<Row> rows;
   while (std::getline(table, line)) {
     std::istringstream in(line);
     Row r;
-    in >> r.epoch >> r.steps >> r.fixed >> r.switching >> r.mean >> r.held >> r.file;
+    std::string classes;
+    in >> r.epoch >> r.steps >> r.fixed >> r.switching >> r.mean >> r.held >> classes >> r.file;
     ASSERT_TRUE(in) << line;  // a velocity task: a number, not "-"
+    EXPECT_EQ(classes, "-") << "one class, no verdict";
     rows.push_back(r);
   }
   ASSERT_EQ(rows.size(), 3u) << out;
@@ -115,16 +117,20 @@ std::string writeFakeEval(const std::string& dir) {
   const std::string path = dir + "/fake_eval.sh";
   std::ofstream out(path);
   out << R"SH(#!/bin/bash
-# model file -> "epoch fixed switching held" ("none": no velocity line, as for direction)
-declare -A row=([model_1.ckpt]="1 -90 -110 95.0" [model_2.ckpt]="2 -110 -130 99.5"
-                [model_3.ckpt]="3 -100 -120 99.0" [model_4.ckpt]="4 -120 -140 100.0"
-                [model_5.ckpt]="5 -80 -100 nan")
-read -r epoch fixed switching held <<<"${row[$(basename "$2")]}"
+# model file -> "epoch fixed switching held classes" ("none": no such line; velocity
+# models have no class line, direction models no velocity line)
+declare -A row=([model_1.ckpt]="1 -90 -110 95.0 none" [model_2.ckpt]="2 -110 -130 99.5 none"
+                [model_3.ckpt]="3 -100 -120 99.0 none" [model_4.ckpt]="4 -120 -140 100.0 none"
+                [model_5.ckpt]="5 -80 -100 nan none"
+                [model_6.ckpt]="6 3000 2000 none merged" [model_7.ckpt]="7 2500 1500 none separated"
+                [model_8.ckpt]="8 2000 1000 none separated")
+read -r epoch fixed switching held classes <<<"${row[$(basename "$2")]}"
 echo "checkpoint $2 (version 9, $((epoch * 1000)) env steps, epoch $epoch)"
 return=$switching
 [[ " $* " == *" --no-switch "* ]] && return=$fixed
 echo "as configured (none)         mean return $return"
 [ "$held" = none ] || echo "  velocity error after settling 0.1 m/s; 7 goals, 100% reached within 0.3 m/s after 9.0 ticks on average; $held% of the ticks after settling within it"
+[ "$classes" = none ] || echo "  classes after settling: direction -1 on class 0 (90.0%), direction +1 on class 1 (99.0%); 94.5% of the ticks on their direction's class; classes $classes"
 )SH";
   out.close();
   std::filesystem::permissions(path, std::filesystem::perms::owner_all);
@@ -158,7 +164,7 @@ TEST(SelectModel, NamesTheBestReturnAmongTheModelsThatHoldTheirGoals) {
         << "CEMRL_MIN_HELD=" << min_held << "\n" << out;
     EXPECT_EQ(out.find("warning"), std::string::npos) << out;
   }
-  EXPECT_NE(readFile(dir + "/models/selection.txt").find("3 3000 -100.0 -120.0 -110.0 99.0 "),
+  EXPECT_NE(readFile(dir + "/models/selection.txt").find("3 3000 -100.0 -120.0 -110.0 99.0 - "),
             std::string::npos);
 
   // None holds enough: the best return of all, with a warning that says so.
@@ -177,10 +183,42 @@ TEST(SelectModel, NamesTheBestReturnAmongTheModelsThatHoldTheirGoals) {
   std::ofstream(dir + "/models/model_5.ckpt");
   out = selectWithFakeEval(dir, "", status);
   ASSERT_EQ(status, 0) << out;
-  EXPECT_NE(readFile(dir + "/models/selection.txt").find("5 5000 -80.0 -100.0 -90.0 - "),
+  EXPECT_NE(readFile(dir + "/models/selection.txt").find("5 5000 -80.0 -100.0 -90.0 - - "),
             std::string::npos);
   EXPECT_NE(out.find("best: " + model + "5.ckpt (written to"), std::string::npos) << out;
   EXPECT_EQ(out.find("warning"), std::string::npos) << out;
+}
+
+TEST(SelectModel, PassesOverDirectionModelsWhoseClassesMerged) {
+  const std::string dir = testing::TempDir() + "cemrl_select_model_classes";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir + "/models");
+  writeFakeEval(dir);
+  for (int e = 6; e <= 8; ++e) std::ofstream(dir + "/models/model_" + std::to_string(e) + ".ckpt");
+  int status = 0;
+  std::string out = selectWithFakeEval(dir, "", status);
+  ASSERT_EQ(status, 0) << out;
+  const std::string table = readFile(dir + "/models/selection.txt");
+  EXPECT_NE(table.find("mean held% classes file"), std::string::npos) << table;
+  EXPECT_NE(table.find("6 6000 3000.0 2000.0 2500.0 - merged "), std::string::npos) << table;
+  EXPECT_NE(table.find("7 7000 2500.0 1500.0 2000.0 - separated "), std::string::npos) << table;
+  // The merged model has the best return; the best separated one is named.
+  const std::string model = dir + "/models/model_";
+  EXPECT_NE(out.find("best: " + model + "7.ckpt (classes separated, written to"),
+            std::string::npos)
+      << out;
+  EXPECT_EQ(out.find("warning"), std::string::npos) << out;
+
+  // Only merged models: the best return of all, with a warning.
+  std::filesystem::remove(dir + "/models/model_7.ckpt");
+  std::filesystem::remove(dir + "/models/model_8.ckpt");
+  out = selectWithFakeEval(dir, "", status);
+  ASSERT_EQ(status, 0) << out;
+  EXPECT_NE(out.find("with classes not merged; naming the best mean return of all"),
+            std::string::npos)
+      << out;
+  EXPECT_NE(out.find("best: " + model + "6.ckpt (classes merged, written to"), std::string::npos)
+      << out;
 }
 
 TEST(SelectModel, WithoutKeptModelsStopsWithAMessage) {

@@ -1,7 +1,8 @@
 // What weights/ promises a user: every shipped model loads with the config next to it,
 // the demo cheetah holds the goals it is switched to, the walker2d model walks and the
-// hopper hops (both robots fall within a few dozen steps without them), and the
-// continual-direction cheetah turns back at its landmark.
+// hopper hops (both robots fall within a few dozen steps without them), the direction
+// cheetah keeps one class per direction, and the continual-direction cheetah turns back
+// at its landmark.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -142,11 +143,12 @@ TEST(ShippedWeights, ContinualCheetahTurnsBackAtTheLandmark) {
   ASSERT_EQ(config.env.trigger.mode, TriggerMode::Location);
   Evaluator evaluator(config, *model);
   constexpr int kTurn = 40;  // ticks after a flip that may still go the old way
-  struct Side { double velocity = 0; int ticks = 0; std::map<int, int> classes; };
+  ASSERT_EQ(config.eval.exclude_after_change, kTurn) << "the class statistics' settling";
+  struct Side { double velocity = 0; int ticks = 0; };
   std::map<double, Side> sides;  // by direction, over both episodes
   std::map<int, int> since_flip;
   std::map<int, double> direction;
-  evaluator.run(2, config.env.trigger, kDefaultEvalSeed, [&](const EvalTick& tick) {
+  const EvalStats s = evaluator.run(2, config.env.trigger, kDefaultEvalSeed, [&](const EvalTick& tick) {
     const Transition& t = *tick.transition;
     if (t.reset) return;
     const int e = tick.episode;
@@ -156,7 +158,6 @@ TEST(ShippedWeights, ContinualCheetahTurnsBackAtTheLandmark) {
     Side& side = sides[t.task.params[0]];
     side.velocity += t.forward_velocity;
     ++side.ticks;
-    ++side.classes[tick.belief->most_likely_class];
   });
   ASSERT_EQ(sides.size(), 2u) << "both directions met: the landmark was reached";
   const Side& backward = sides.at(-1.0);
@@ -168,13 +169,29 @@ TEST(ShippedWeights, ContinualCheetahTurnsBackAtTheLandmark) {
               backward.velocity / backward.ticks, backward.ticks);
   EXPECT_GT(forward.velocity / forward.ticks, 1.0);
   EXPECT_LT(backward.velocity / backward.ticks, -1.0);
-  // The class the belief names most on forward ticks is rare on backward ones.
-  const auto top = std::max_element(forward.classes.begin(), forward.classes.end(),
-                                    [](auto& a, auto& b) { return a.second < b.second; });
-  const double shared = backward.classes.count(top->first)
-                            ? double(backward.classes.at(top->first)) / backward.ticks : 0.0;
-  EXPECT_GT(double(top->second) / forward.ticks, 0.8);
-  EXPECT_LT(shared, 0.2);
+  // Each direction has a class of its own that the belief names on most of its ticks.
+  ASSERT_EQ(s.directions, (std::vector<double>{-1.0, 1.0}));
+  EXPECT_TRUE(s.classes_separated);
+  EXPECT_GT(s.direction_class_share[0], 0.8);
+  EXPECT_GT(s.direction_class_share[1], 0.8);
+}
+
+// The direction cheetah's belief: with flips inside episodes, backward and forward each
+// keep one class of their own (the model shipped before ran both on one class, with 97 %
+// of ticks on "their" class: the share alone does not show it). The shipped model puts
+// 100 % of the settled ticks of 20 test episodes on its direction's class.
+TEST(ShippedWeights, DirectionCheetahKeepsOneClassPerDirection) {
+  auto model = CemrlModel::load(packageDir() + "/weights/cheetah_non_stationary_dir/model.ckpt");
+  Evaluator evaluator(model->config(), *model);
+  const EvalStats s = evaluator.run(4, true, kDefaultEvalSeed);
+  ASSERT_EQ(s.directions, (std::vector<double>{-1.0, 1.0}));
+  std::printf("4 test episodes with flips: return %.1f; backward on class %d (%.1f%%), forward "
+              "on class %d (%.1f%%)\n",
+              s.mean_return, s.direction_class[0], 100 * s.direction_class_share[0],
+              s.direction_class[1], 100 * s.direction_class_share[1]);
+  EXPECT_TRUE(s.classes_separated);
+  EXPECT_GE(s.class_accuracy, 0.95);
+  EXPECT_GT(s.mean_return, 1500.0) << "it runs the way it believes";
 }
 
 }  // namespace
