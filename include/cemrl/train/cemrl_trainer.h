@@ -92,6 +92,11 @@ class CemrlTrainer {
   double collect(int episodes, int steps);
   double collectPearl(int episodes, int steps);
   bool pearl() const { return config_.train.context_mode == ContextMode::Pearl; }
+  // Direction tasks with several classes: the evaluation's class statistics are logged.
+  bool directionClasses() const {
+    return !config_.env.tasks.mixed() && config_.env.tasks.family == TaskFamily::GoalDirection &&
+           config_.encoder.num_classes > 1;
+  }
   SacLosses trainSac(int steps);
   void appendCsv(const EpochLog& log);
   void saveModel(const std::string& path) const;

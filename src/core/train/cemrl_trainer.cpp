@@ -289,6 +289,12 @@ void CemrlTrainer::appendCsv(const EpochLog& log) {
     if (pearl()) out << ",eval_return_few_shot";
     if (config_.entropy_schedule.active()) out << ",target_entropy";
     if (config_.q_lr_schedule.active()) out << ",q_lr";
+    // Whether the directions keep classes of their own, per epoch: merged classes do not
+    // show in the return (docs/results.md, cheetah-non-stationary-dir).
+    if (directionClasses()) {
+      out << ",eval_class_accuracy_switch,eval_classes_separated_switch,"
+             "eval_class_accuracy_fixed,eval_classes_separated_fixed";
+    }
     out << '\n';
   }
   const auto& r = log.reconstruction;
@@ -305,6 +311,14 @@ void CemrlTrainer::appendCsv(const EpochLog& log) {
   if (pearl()) out << ',' << ev(log.eval_few_shot.final_return);
   if (config_.entropy_schedule.active()) out << ',' << model_->sac().targetEntropy();
   if (config_.q_lr_schedule.active()) out << ',' << model_->sac().q1Optimizer().learningRate();
+  if (directionClasses()) {
+    // Separated: 1 or 0, NaN when the episodes met one direction only.
+    auto separated = [&](const EvalStats& e) {
+      return e.directions.size() < 2 ? nan : double(e.classes_separated);
+    };
+    out << ',' << ev(log.eval_switch.class_accuracy) << ',' << ev(separated(log.eval_switch))
+        << ',' << ev(log.eval_fixed.class_accuracy) << ',' << ev(separated(log.eval_fixed));
+  }
   out << '\n';
 }
 

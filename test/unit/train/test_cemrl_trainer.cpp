@@ -1,7 +1,11 @@
 // The epoch loop end to end on a tiny problem: determinism, checkpoints, resume.
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -136,6 +140,62 @@ TEST(CemrlTrainer, WritesCheckpointsThatLoadAndCsv) {
   int lines = 0;
   for (std::string line; std::getline(csv, line);) ++lines;
   EXPECT_EQ(lines, 3) << "header and one row per epoch";
+}
+
+// progress.csv of a run: column name -> the values of its rows, in order.
+std::map<std::string, std::vector<std::string>> readCsv(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> names;
+  std::stringstream header(line);
+  for (std::string name; std::getline(header, name, ',');) names.push_back(name);
+  std::map<std::string, std::vector<std::string>> columns;
+  while (std::getline(in, line)) {
+    std::stringstream row(line);
+    std::string value;
+    for (const std::string& name : names) {
+      std::getline(row, value, ',');
+      columns[name].push_back(value);
+    }
+  }
+  return columns;
+}
+
+TEST(CemrlTrainer, DirectionRunsLogWhetherTheirClassesSeparate) {
+  std::string text = tinyConfigWith("encoder", "num_classes: 2");
+  text.replace(text.find("env:\n"), 5, "env:\n  tasks: {family: goal_direction}\n");
+  CemrlConfig config = CemrlConfig::fromText(text);
+  config.eval.episodes = 3;
+  config.eval.episode_length = 60;
+  config.eval.exclude_after_change = 3;
+  config.eval.switching.min_interval_steps = 15;  // flips inside every episode
+  config.eval.switching.max_interval_steps = 25;
+  const std::string dir = freshDir("direction_classes");
+  CemrlTrainer trainer(config, dir);
+  trainer.run();
+  auto columns = readCsv(dir + "/progress.csv");
+  ASSERT_EQ(columns["epoch"].size(), 2u);
+  for (const char* name : {"eval_class_accuracy_switch", "eval_classes_separated_switch",
+                           "eval_class_accuracy_fixed", "eval_classes_separated_fixed"}) {
+    ASSERT_EQ(columns.count(name), 1u) << name;
+  }
+  for (std::size_t i = 0; i < 2; ++i) {
+    // Two classes: the likeliest class of a direction has at least half of its ticks.
+    const double accuracy = std::stod(columns["eval_class_accuracy_switch"][i]);
+    EXPECT_GE(accuracy, 0.5);
+    EXPECT_LE(accuracy, 1.0);
+    const std::string separated = columns["eval_classes_separated_switch"][i];
+    EXPECT_TRUE(separated == "0" || separated == "1") << "flips: both directions met";
+  }
+
+  // Velocity runs keep the columns they always had.
+  const std::string velocity_dir = freshDir("velocity_columns");
+  CemrlTrainer velocity(CemrlConfig::fromText(kTinyConfig), velocity_dir);
+  velocity.runEpoch();
+  const auto velocity_columns = readCsv(velocity_dir + "/progress.csv");
+  EXPECT_EQ(velocity_columns.count("eval_return_switch"), 1u);
+  EXPECT_EQ(velocity_columns.count("eval_class_accuracy_switch"), 0u);
 }
 
 TEST(CemrlTrainer, KeepsEveryEpochsModelFromTheChosenEpoch) {
