@@ -27,10 +27,11 @@ belief_map_goals, belief_map_rho: Spearman rho of the map's per-goal medians) an
 segment (P: the goal before the change, "start" at an episode start).
 """
 import argparse
-import csv
 import sys
 
 import numpy as np
+
+from trace_csv import read_rows
 
 REQUIRED = ["episode", "step", "task_param", "forward_velocity", "z0", "task_family"]
 CAUSES = ("belief_at_goal", "belief_at_robot", "belief_at_mirror", "belief_elsewhere")
@@ -43,28 +44,13 @@ def fail(msg):
 
 def read(path):
     """(episode, step, goal, velocity, z0) arrays of the goal-velocity ticks of one trace."""
-    try:
-        with open(path, newline="") as f:
-            rows = list(csv.reader(f))
-    except OSError as e:
-        fail(f"{path}: {e.strerror}")
-    if not rows or not rows[0]:
-        fail(f"{path}: empty file")
-    header = [h.strip() for h in rows[0]]
-    missing = [c for c in REQUIRED if c not in header]
-    if missing:
-        fail(f"{path}: missing column(s) {', '.join(missing)}")
+    header, rows = read_rows(path, REQUIRED, fail)
     if "p1" in header:
         fail(f"{path}: several encoder classes; z0 belongs to different classes there, "
              "so it cannot be read as one goal (a one-class velocity model is needed)")
     idx = {c: header.index(c) for c in REQUIRED}
     data = []
-    for n, r in enumerate(rows[1:], start=2):
-        if len(r) != len(header):
-            if n == len(rows):  # an eval killed mid-write leaves a short last line
-                print(f"{path}:{n}: incomplete last line skipped", file=sys.stderr)
-                break
-            fail(f"{path}:{n}: {len(r)} fields, header has {len(header)}")
+    for n, r in enumerate(rows, start=2):
         if r[idx["task_family"]] != "goal_velocity":
             continue  # mixed tasks: no velocity to hold
         try:

@@ -21,7 +21,6 @@ scale of the goals on its way); with several classes, the first tick whose most 
 class is the segment's settled majority class (z0 belongs to different classes there).
 """
 import argparse
-import csv
 import re
 import sys
 
@@ -29,6 +28,8 @@ import numpy as np
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+from trace_csv import read_rows  # noqa: E402
 
 REQUIRED = ["episode", "task_param", "most_likely_class", "z0", "z0_var"]
 
@@ -40,28 +41,16 @@ def fail(msg):
 
 def read(path, pcols):
     """Rows of one trace as floats; pcols from the first file so all files agree."""
-    try:
-        with open(path, newline="") as f:
-            rows = list(csv.reader(f))
-    except OSError as e:
-        fail(f"{path}: {e.strerror}")
-    if not rows or not rows[0]:
-        fail(f"{path}: empty file")
-    header = [h.strip() for h in rows[0]]
+    header, rows = read_rows(path, REQUIRED, fail)
     if pcols is None:
         # p0, p1, ... in class order; cemrl_eval writes one per encoder class.
         pcols = sorted((h for h in header if re.fullmatch(r"p\d+", h)), key=lambda h: int(h[1:]))
-    missing = [c for c in REQUIRED + pcols if c not in header]
+    missing = [c for c in pcols if c not in header]
     if missing:
         fail(f"{path}: missing column(s) {', '.join(missing)}")
     idx = [header.index(c) for c in REQUIRED + pcols]
     data = []
-    for n, r in enumerate(rows[1:], start=2):
-        if len(r) != len(header):
-            if n == len(rows):  # an eval killed mid-write leaves a short last line
-                print(f"{path}:{n}: incomplete last line skipped", file=sys.stderr)
-                break
-            fail(f"{path}:{n}: {len(r)} fields, header has {len(header)}")
+    for n, r in enumerate(rows, start=2):
         try:
             data.append([float(r[i]) for i in idx])
         except ValueError:

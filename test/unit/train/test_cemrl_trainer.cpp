@@ -163,14 +163,8 @@ std::map<std::string, std::vector<std::string>> readCsv(const std::string& path)
 }
 
 TEST(CemrlTrainer, DirectionRunsLogWhetherTheirClassesSeparate) {
-  std::string text = tinyConfigWith("encoder", "num_classes: 2");
-  text.replace(text.find("env:\n"), 5, "env:\n  tasks: {family: goal_direction}\n");
-  CemrlConfig config = CemrlConfig::fromText(text);
+  CemrlConfig config = tinyDirectionConfig();
   config.eval.episodes = 3;
-  config.eval.episode_length = 60;
-  config.eval.exclude_after_change = 3;
-  config.eval.switching.min_interval_steps = 15;  // flips inside every episode
-  config.eval.switching.max_interval_steps = 25;
   const std::string dir = freshDir("direction_classes");
   CemrlTrainer trainer(config, dir);
   trainer.run();

@@ -4,6 +4,7 @@
 // are left out, and traces it cannot read are refused with a message.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -38,7 +39,10 @@ std::string diagnose(const std::vector<Tick>& ticks, const std::string& header, 
   csv << header << "\n";
   for (const Tick& t : ticks) {
     csv << t.episode << "," << t.step << "," << t.goal << "," << t.velocity << "," << t.z
-        << ",0.01,1," << t.family << "\n";
+        << ",0.01,1," << t.family;
+    // Any column past the usual ones (p1) gets a 0.
+    for (std::size_t c = std::count(header.begin(), header.end(), ','); c > 7; --c) csv << ",0";
+    csv << "\n";
   }
   csv.close();
   if (path) *path = file;

@@ -94,13 +94,7 @@ TEST(Evaluator, DrawsFromTheTestTasksUnlessToldTheTrainingTasks) {
 // The class statistics against a count of the same ticks made here: per direction the
 // likeliest class of the ticks past exclude_after_change since the last start or flip.
 TEST(Evaluator, ReportsTheClassEachDirectionTakesAfterSettling) {
-  std::string text = tinyConfigWith("encoder", "num_classes: 2");
-  text.replace(text.find("env:\n"), 5, "env:\n  tasks: {family: goal_direction}\n");
-  CemrlConfig config = CemrlConfig::fromText(text);
-  config.eval.episode_length = 60;
-  config.eval.exclude_after_change = 3;
-  config.eval.switching.min_interval_steps = 15;  // flips inside every episode
-  config.eval.switching.max_interval_steps = 25;
+  CemrlConfig config = tinyDirectionConfig();
   const std::string dir = testing::TempDir() + "cemrl_evaluator_classes";
   std::filesystem::remove_all(dir);
   CemrlTrainer trainer(config, dir);

@@ -4,6 +4,8 @@
 
 #include <string>
 
+#include "cemrl/train/cemrl_config.h"
+
 namespace cemrl {
 
 inline const char* const kTinyConfig = R"(
@@ -24,6 +26,20 @@ inline std::string tinyConfigWith(const std::string& section, const std::string&
   const std::string open = section + ": {";
   text.replace(text.find(open), open.size(), open + keys + ", ");
   return text;
+}
+
+// kTinyConfig on the direction task with two classes, and evaluation episodes of 60
+// steps that flip the direction every 15-25 steps and settle after 3: every episode
+// meets both directions past their settling.
+inline CemrlConfig tinyDirectionConfig() {
+  std::string text = tinyConfigWith("encoder", "num_classes: 2");
+  text.replace(text.find("env:\n"), 5, "env:\n  tasks: {family: goal_direction}\n");
+  CemrlConfig config = CemrlConfig::fromText(text);
+  config.eval.episode_length = 60;
+  config.eval.exclude_after_change = 3;
+  config.eval.switching.min_interval_steps = 15;
+  config.eval.switching.max_interval_steps = 25;
+  return config;
 }
 
 }  // namespace cemrl
