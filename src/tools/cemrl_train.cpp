@@ -66,12 +66,24 @@ int run(int argc, char** argv) {
     spent += log.epoch_seconds;
     const int done = log.epoch - start_epoch;
     const double eta = spent / done * (config.train.epochs - log.epoch);
+    // Velocity tasks: the tracking error; direction tasks with classes: the class share
+    // and whether the directions keep classes of their own (with flips).
+    char task_column[64];
+    const cemrl::EvalStats& sw = log.eval_switch;
+    if (!sw.directions.empty()) {
+      std::snprintf(task_column, sizeof task_column, "classes %.0f%% %s",
+                    100 * sw.class_accuracy,
+                    sw.directions.size() < 2 ? "one direction"
+                    : sw.classes_separated   ? "separated"
+                                             : "merged");
+    } else {
+      std::snprintf(task_column, sizeof task_column, "|v-g| %.2f", sw.velocity_error);
+    }
     std::printf("epoch %d/%d | %lu steps | %s | collect %.1f | eval %.1f (fixed %.1f) | "
-                "|v-g| %.2f | elbo %.3f (%d steps) | q %.3f | alpha %.3f | ETA %s\n",
+                "%s | elbo %.3f (%d steps) | q %.3f | alpha %.3f | ETA %s\n",
                 log.epoch, config.train.epochs, static_cast<unsigned long>(log.env_steps),
-                duration(log.wall_time).c_str(), log.collect_return,
-                log.eval_switch.mean_return, log.eval_fixed.mean_return,
-                log.eval_switch.velocity_error, log.reconstruction.train_loss,
+                duration(log.wall_time).c_str(), log.collect_return, sw.mean_return,
+                log.eval_fixed.mean_return, task_column, log.reconstruction.train_loss,
                 log.reconstruction.steps, log.sac.q1_loss, log.sac.alpha, duration(eta).c_str());
     if (log.evaluated && config.train.context_mode == cemrl::ContextMode::Pearl) {
       std::printf("  few-shot (PEARL protocol) last-episode return %.1f\n",
