@@ -6,17 +6,17 @@
 # EPISODES  per model, with the task fixed and with task changes inside episodes (50)
 # JOBS      models evaluated at once, one cemrl_eval process each (CEMRL_JOBS, else 1)
 # Prints one line per model (epoch, env steps, both mean returns, their mean, the held
-# share, the classes, the file), writes them to RUN_DIR/models/selection.txt and names the best model
-# last. The table is the same for any JOBS: each model's evaluation is seeded by its
-# episodes alone. CEMRL_EVAL names the cemrl_eval to run (default: the workspace's,
-# $CEMRL_WS or .ws).
-# The held share ("-" where not measured: no velocity goals, or no segment outlasts
-# eval.exclude_after_change) is cemrl_eval's percentage of the ticks
-# after settling within the tolerance of the goal, on the episodes with changes. The
-# classes (direction tasks with several classes; "-" for others) are cemrl_eval's verdict
-# on the same episodes: "separated" when the directions mostly take different classes,
-# "merged" when they share one. The best model is the highest mean among those holding at
-# least CEMRL_MIN_HELD percent (99) whose classes are not merged, or, where none is, the
+# share, the classes, the file), writes them to RUN_DIR/models/selection.txt and names the
+# best model last. The table is the same for any JOBS: each model's evaluation is seeded
+# by its episodes alone. CEMRL_EVAL names the cemrl_eval to run (default: the
+# workspace's, $CEMRL_WS or .ws).
+# The held share is cemrl_eval's percentage of the ticks after settling within the
+# tolerance of the goal, on the episodes with changes ("-" where not measured: no
+# velocity goals, or no segment outlasts eval.exclude_after_change). The classes are its
+# verdict on the same episodes for direction tasks with several classes ("-" for
+# others): "separated" when the directions mostly take different classes, "merged" when
+# they share one. The best model is the highest mean among those holding at least
+# CEMRL_MIN_HELD percent (99) whose classes are not merged, or, where none is, the
 # highest mean of all, with a warning. Why: a model can score well and still stall below
 # some goals after a change (docs/results.md, the schedule's seed 2 pick: 96.0 % held on
 # the training tasks against 99.2 % for the shipped one), or run both directions on one
