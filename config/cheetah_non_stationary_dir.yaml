@@ -52,6 +52,13 @@ reconstruction:
 sac:
   hidden: [300, 300, 300]
   lr: 3.0e-4
+  # The critics at 3.3x the released rate up to 100k, annealed to it by 180k: the
+  # released 100k return by 38-67k (median of five seeds 41.6k; 3e-4: 58-83k). Some
+  # epochs put both directions on one class: scripts/select_model.sh passes over them
+  # (docs/results.md).
+  q_lr: 1.0e-3
+  q_lr_final: 3.0e-4
+  q_lr_anneal_steps: [100000, 180000]
   gamma: 0.99
   tau: 5.0e-3
   # target_entropy: -6        # default: -action dimension

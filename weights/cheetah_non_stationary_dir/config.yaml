@@ -40,12 +40,15 @@ reconstruction:
 sac:
   hidden: [300, 300, 300]
   lr: 3.0e-4
+  q_lr: 1.0e-3
+  q_lr_final: 3.0e-4
+  q_lr_anneal_steps: [100000, 180000]
   gamma: 0.99
   tau: 5.0e-3
 train:
   epochs: 80
-  seed: 0
-  next_z: same
+  seed: 4
+  threads: 2
   buffer_capacity: 1000000
   collect_episodes: 4
   sac_steps: 2000

@@ -179,7 +179,8 @@ TEST(ShippedWeights, ContinualCheetahTurnsBackAtTheLandmark) {
 // The direction cheetah's belief: with flips inside episodes, backward and forward each
 // keep one class of their own (the model shipped before ran both on one class, with 97 %
 // of ticks on "their" class: the share alone does not show it). The shipped model puts
-// 100 % of the settled ticks of 20 test episodes on its direction's class.
+// 97.9 % of the settled ticks of 100 test episodes on their direction's class (backward
+// 100 %, forward 95.8 %), 97.3 % of these four's forward ones.
 TEST(ShippedWeights, DirectionCheetahKeepsOneClassPerDirection) {
   auto model = CemrlModel::load(packageDir() + "/weights/cheetah_non_stationary_dir/model.ckpt");
   Evaluator evaluator(model->config(), *model);
