@@ -26,6 +26,14 @@ constexpr const char* kLegacyBuffer = "buffer.snapshot";
 constexpr const char* kCsv = "progress.csv";
 constexpr const char* kEpisodeTasks = "trainer.episode_tasks";
 
+// Whether the header line of the CSV at `path` names `column`.
+bool csvHeaderHas(const std::string& path, const std::string& column) {
+  std::ifstream in(path);
+  std::string header;
+  std::getline(in, header);
+  return ("," + header + ",").find("," + column + ",") != std::string::npos;
+}
+
 std::string rngState(const std::mt19937_64& rng) {
   std::ostringstream out;
   out << rng;
@@ -279,6 +287,10 @@ void CemrlTrainer::run(const std::function<void(const EpochLog&)>& on_epoch) {
 void CemrlTrainer::appendCsv(const EpochLog& log) {
   const std::string path = out_dir_ + "/" + kCsv;
   const bool fresh = !fs::exists(path);
+  // A run resumed by a build that logs the class columns, started by one that did not,
+  // keeps the header it has: every row as long as it.
+  const bool class_columns =
+      directionClasses() && (fresh || csvHeaderHas(path, "eval_class_accuracy_switch"));
   std::ofstream out(path, std::ios::app);
   if (fresh) {
     out << "epoch,env_steps,wall_time_s,collect_return,eval_return_switch,eval_return_fixed,"
@@ -291,7 +303,7 @@ void CemrlTrainer::appendCsv(const EpochLog& log) {
     if (config_.q_lr_schedule.active()) out << ",q_lr";
     // Whether the directions keep classes of their own, per epoch: merged classes do not
     // show in the return (docs/results.md, cheetah-non-stationary-dir).
-    if (directionClasses()) {
+    if (class_columns) {
       out << ",eval_class_accuracy_switch,eval_classes_separated_switch,"
              "eval_class_accuracy_fixed,eval_classes_separated_fixed";
     }
@@ -311,7 +323,7 @@ void CemrlTrainer::appendCsv(const EpochLog& log) {
   if (pearl()) out << ',' << ev(log.eval_few_shot.final_return);
   if (config_.entropy_schedule.active()) out << ',' << model_->sac().targetEntropy();
   if (config_.q_lr_schedule.active()) out << ',' << model_->sac().q1Optimizer().learningRate();
-  if (directionClasses()) {
+  if (class_columns) {
     // Separated: 1 or 0, NaN when the episodes met one direction only.
     auto separated = [&](const EvalStats& e) {
       return e.directions.size() < 2 ? nan : double(e.classes_separated);

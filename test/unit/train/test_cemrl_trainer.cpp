@@ -1,4 +1,5 @@
 // The epoch loop end to end on a tiny problem: determinism, checkpoints, resume.
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -182,6 +183,37 @@ TEST(CemrlTrainer, DirectionRunsLogWhetherTheirClassesSeparate) {
     const std::string separated = columns["eval_classes_separated_switch"][i];
     EXPECT_TRUE(separated == "0" || separated == "1") << "flips: both directions met";
   }
+
+  // A run begun by a build without these columns keeps its header when resumed: every
+  // row as long as it.
+  const std::string old_dir = freshDir("direction_classes_old_header");
+  CemrlConfig three = config;
+  three.train.epochs = 3;
+  {
+    CemrlTrainer first(three, old_dir);
+    first.runEpoch();
+  }
+  {
+    std::ifstream in(old_dir + "/progress.csv");
+    std::stringstream kept;
+    for (std::string line; std::getline(in, line);) {
+      for (int drop = 0; drop < 4; ++drop) line.erase(line.rfind(','));  // the class columns
+      kept << line << "\n";
+    }
+    in.close();
+    std::ofstream(old_dir + "/progress.csv") << kept.str();
+  }
+  CemrlTrainer resumed(three, old_dir);
+  resumed.resume();
+  resumed.run();
+  std::ifstream old_csv(old_dir + "/progress.csv");
+  std::vector<std::size_t> fields;
+  for (std::string line; std::getline(old_csv, line);) {
+    fields.push_back(std::count(line.begin(), line.end(), ',') + 1);
+  }
+  ASSERT_EQ(fields.size(), 4u) << "header and three epochs";
+  for (std::size_t n : fields) EXPECT_EQ(n, fields[0]);
+  EXPECT_EQ(readCsv(old_dir + "/progress.csv").count("eval_class_accuracy_switch"), 0u);
 
   // Velocity runs keep the columns they always had.
   const std::string velocity_dir = freshDir("velocity_columns");
