@@ -24,8 +24,8 @@ namespace {
 std::string siblingEval() { return siblingProgram("cemrl_eval"); }
 
 std::string selectModel(const std::string& dir, int& status, int jobs = 1,
-                        const std::string& env = "") {
-  return runCommand(env + " CEMRL_EVAL=" + siblingEval() + " " + packageDir() +
+                        const std::string& env = "", const std::string& eval = siblingEval()) {
+  return runCommand(env + " CEMRL_EVAL=" + eval + " " + packageDir() +
                         "/scripts/select_model.sh " + dir + " 2 " + std::to_string(jobs) + " 2>&1",
                     status);
 }
@@ -139,18 +139,25 @@ echo "as configured (none)         mean return $return"
 
 std::string selectWithFakeEval(const std::string& dir, const std::string& min_held,
                                int& status) {
-  return runCommand((min_held.empty() ? "" : "CEMRL_MIN_HELD=" + min_held) + " CEMRL_EVAL=" +
-                        dir + "/fake_eval.sh " + packageDir() + "/scripts/select_model.sh " +
-                        dir + " 2 2>&1",
-                    status);
+  return selectModel(dir, status, 1, min_held.empty() ? "" : "CEMRL_MIN_HELD=" + min_held,
+                     dir + "/fake_eval.sh");
 }
 
-TEST(SelectModel, NamesTheBestReturnAmongTheModelsThatHoldTheirGoals) {
-  const std::string dir = testing::TempDir() + "cemrl_select_model_held_rule";
+// A fresh run directory `name` with the stand-in evaluator and empty model files for
+// epochs first..last (the stand-in reads only their names).
+std::string fakeRun(const std::string& name, int first, int last) {
+  const std::string dir = testing::TempDir() + name;
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir + "/models");
   writeFakeEval(dir);
-  for (int e = 1; e <= 4; ++e) std::ofstream(dir + "/models/model_" + std::to_string(e) + ".ckpt");
+  for (int e = first; e <= last; ++e) {
+    std::ofstream(dir + "/models/model_" + std::to_string(e) + ".ckpt");
+  }
+  return dir;
+}
+
+TEST(SelectModel, NamesTheBestReturnAmongTheModelsThatHoldTheirGoals) {
+  const std::string dir = fakeRun("cemrl_select_model_held_rule", 1, 4);
   const std::string model = dir + "/models/model_";
   // min_held -> the model named: 99 by default, met exactly by epoch 3.
   const std::vector<std::pair<std::string, int>> cases = {
@@ -190,11 +197,7 @@ TEST(SelectModel, NamesTheBestReturnAmongTheModelsThatHoldTheirGoals) {
 }
 
 TEST(SelectModel, PassesOverDirectionModelsWhoseClassesMerged) {
-  const std::string dir = testing::TempDir() + "cemrl_select_model_classes";
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir + "/models");
-  writeFakeEval(dir);
-  for (int e = 6; e <= 8; ++e) std::ofstream(dir + "/models/model_" + std::to_string(e) + ".ckpt");
+  const std::string dir = fakeRun("cemrl_select_model_classes", 6, 8);
   int status = 0;
   std::string out = selectWithFakeEval(dir, "", status);
   ASSERT_EQ(status, 0) << out;
