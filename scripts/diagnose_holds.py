@@ -31,6 +31,7 @@ import sys
 
 import numpy as np
 
+from rank_correlation import spearman
 from trace_csv import read_rows
 
 REQUIRED = ["episode", "step", "task_param", "forward_velocity", "z0", "task_family"]
@@ -72,15 +73,6 @@ def segments(episode, goal):
         start_of_episode = i == 0 or episode[i] != episode[i - 1]
         out.append((int(i), int(end), None if start_of_episode else float(goal[i - 1])))
     return out
-
-
-def spearman(x, y):
-    if len(x) < 2:
-        return float("nan")
-    rx, ry = np.argsort(np.argsort(x)), np.argsort(np.argsort(y))
-    rx, ry = rx - rx.mean(), ry - ry.mean()
-    den = np.sqrt((rx * rx).sum() * (ry * ry).sum())
-    return float((rx * ry).sum() / den) if den > 0 else float("nan")
 
 
 def main():

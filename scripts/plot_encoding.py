@@ -29,6 +29,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from rank_correlation import spearman  # noqa: E402
 from trace_csv import read_rows  # noqa: E402
 
 REQUIRED = ["episode", "task_param", "most_likely_class", "z0", "z0_var"]
@@ -70,23 +71,6 @@ def settled_mask(episode, task, settle):
         mask[i] = since >= settle
         since += 1
     return mask
-
-
-def ranks(a):
-    """Ranks 1..n, ties get the average of the ranks they span."""
-    uniq, inv, counts = np.unique(a, return_inverse=True, return_counts=True)
-    start = np.cumsum(counts) - counts
-    return (start + (counts + 1) / 2.0)[inv]
-
-
-def spearman(x, y):
-    """Pearson correlation of the ranks; nan when either side has no spread."""
-    if len(x) < 2:
-        return float("nan")
-    rx, ry = ranks(np.asarray(x)), ranks(np.asarray(y))
-    rx, ry = rx - rx.mean(), ry - ry.mean()
-    den = np.sqrt((rx * rx).sum() * (ry * ry).sum())
-    return float((rx * ry).sum() / den) if den > 0 else float("nan")
 
 
 def change_response(episode, task, z, cls, settle, lo, hi):
