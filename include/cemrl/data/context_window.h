@@ -1,5 +1,6 @@
 #pragma once
 
+#include "cemrl/data/transition_features.h"
 #include "cemrl/eigen_core.h"
 
 namespace cemrl {
@@ -9,7 +10,9 @@ namespace cemrl {
 // the most recent in the last column, padding at the front).
 class ContextWindow {
  public:
-  ContextWindow(int context_length, int obs_dim, int action_dim);
+  // previous_reward: each column ends with the reward pushed before it since clear()
+  // (0 for the first), as the replay buffer's contexts (TransitionFeatures).
+  ContextWindow(int context_length, int obs_dim, int action_dim, bool previous_reward = false);
 
   // Episode start: the window empties.
   void clear();
@@ -21,14 +24,17 @@ class ContextWindow {
 
   int length() const { return count_; }
   int capacity() const { return T_; }
-  int featureDim() const { return 2 * obs_dim_ + action_dim_ + 1; }
+  const TransitionFeatures& featureLayout() const { return layout_; }
+  int featureDim() const { return layout_.dim(); }
   // featureDim x T raw features and the T x 1 mask.
   const Eigen::MatrixXf& features() const { return features_; }
   const Eigen::MatrixXf& mask() const { return mask_; }
 
  private:
   int T_, obs_dim_, action_dim_;
+  TransitionFeatures layout_;
   int count_ = 0;
+  float last_reward_ = 0.0f;  // of the latest push since clear()
   Eigen::MatrixXf features_, mask_;
 };
 

@@ -5,6 +5,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "cemrl/data/transition_features.h"
 #include "cemrl/eigen_core.h"
 
 namespace cemrl {
@@ -18,7 +19,10 @@ namespace cemrl {
 // no window is stored twice.
 class ReplayBuffer {
  public:
-  ReplayBuffer(int capacity, int obs_dim, int action_dim, int latent_dim);
+  // previous_reward: the context features end with each transition's previous reward in
+  // its episode (TransitionFeatures); storage is the same either way.
+  ReplayBuffer(int capacity, int obs_dim, int action_dim, int latent_dim,
+               bool previous_reward = false);
 
   // Appends one transition (never a reset marker). `episode` must identify the episode
   // uniquely across all sources feeding this buffer; `step` is the transition's step in
@@ -38,8 +42,9 @@ class ReplayBuffer {
   int obsDim() const { return obs_dim_; }
   int actionDim() const { return action_dim_; }
   int latentDim() const { return latent_dim_; }
-  // Encoder input per transition: [s, a, r, s'].
-  int featureDim() const { return 2 * obs_dim_ + action_dim_ + 1; }
+  // Encoder input per transition: [s, a, r, s'] (and the previous reward).
+  const TransitionFeatures& featureLayout() const { return layout_; }
+  int featureDim() const { return layout_.dim(); }
   uint64_t totalAdded() const { return total_added_; }
 
   // Slot i in 0..size()-1, oldest first.
@@ -55,7 +60,7 @@ class ReplayBuffer {
   // (T x B) is 1 for real entries, 0 for padding (whose features are zero).
   void gatherContexts(const std::vector<int>& slots, int T, Eigen::MatrixXf& features,
                       Eigen::MatrixXf& mask) const;
-  // Features [s, a, r, s'] of the slots themselves (featureDim x B).
+  // Features of the slots themselves (featureDim x B).
   void gatherFeatures(const std::vector<int>& slots, Eigen::MatrixXf& features) const;
 
   // Per-slot storage, columns indexed by slot.
@@ -88,8 +93,11 @@ class ReplayBuffer {
   // The link from `slot` to its predecessor, if that still holds the right transition.
   int previousLink(int slot) const;
   void rebuildEpisodeIndex();
+  template <typename Col>
+  void writeFeature(int slot, Col&& out) const;
 
   int capacity_, obs_dim_, action_dim_, latent_dim_;
+  TransitionFeatures layout_;
   int size_ = 0;
   int head_ = 0;  // next slot to write
   uint64_t total_added_ = 0;

@@ -38,7 +38,7 @@ class Elbo {
   Elbo(double alpha_kl, double beta_kl, double label_weight = 1.0)
       : alpha_kl_(alpha_kl), beta_kl_(beta_kl), label_weight_(label_weight) {}
 
-  // targets: normalised [s, a, r, s'] of the B targets (featureDim x B); eps: standard
+  // targets: the B targets' normalised context features (featureDim x B); eps: standard
   // normal noise (K*D) x B. With `with_gradients` the parameter gradients of encoder and
   // decoder are accumulated (zero them before). labels: nullptr, or per target its base
   // task in [0, K) or -1 (unknown: the unsupervised terms); throws on other values.

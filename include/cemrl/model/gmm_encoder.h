@@ -15,6 +15,9 @@ namespace cemrl {
 
 struct EncoderConfig {
   int input_dim = 47;                    // [s, a, r, s'] of one context transition
+  // The context features end with the previous reward (TransitionFeatures; input_dim
+  // counts it): read by whoever builds the features, not by the networks.
+  bool previous_reward = false;
   std::vector<int> hidden = {200, 200, 200};
   int num_classes = 1;                   // K base tasks
   int latent_dim = 1;                    // D

@@ -7,8 +7,13 @@
 
 namespace cemrl {
 
-ReplayBuffer::ReplayBuffer(int capacity, int obs_dim, int action_dim, int latent_dim)
-    : capacity_(capacity), obs_dim_(obs_dim), action_dim_(action_dim), latent_dim_(latent_dim) {
+ReplayBuffer::ReplayBuffer(int capacity, int obs_dim, int action_dim, int latent_dim,
+                           bool previous_reward)
+    : capacity_(capacity),
+      obs_dim_(obs_dim),
+      action_dim_(action_dim),
+      latent_dim_(latent_dim),
+      layout_{obs_dim, action_dim, previous_reward} {
   if (capacity < 1 || obs_dim < 1 || action_dim < 1 || latent_dim < 1) {
     throw std::invalid_argument("ReplayBuffer: capacity and dimensions must be >= 1");
   }
@@ -122,16 +127,13 @@ void ReplayBuffer::sample(int count, std::mt19937_64& rng, std::vector<int>& slo
   }
 }
 
-namespace {
 template <typename Col>
-void writeFeature(const ReplayBuffer& buffer, int s, Col&& out) {
-  const int o = buffer.obsDim(), a = buffer.actionDim();
-  out.segment(0, o) = buffer.states().col(s);
-  out.segment(o, a) = buffer.actions().col(s);
-  out[o + a] = buffer.rewards()[s];
-  out.segment(o + a + 1, o) = buffer.nextStates().col(s);
+void ReplayBuffer::writeFeature(int s, Col&& out) const {
+  // A predecessor overwritten in the ring reads as the episode's start, like its context.
+  const int p = layout_.previous_reward ? previousLink(s) : -1;
+  layout_.write(out, states_.col(s), actions_.col(s), rewards_[s], next_states_.col(s),
+                p >= 0 ? rewards_[p] : 0.0f);
 }
-}  // namespace
 
 void ReplayBuffer::gatherContexts(const std::vector<int>& slots, int T, Eigen::MatrixXf& features,
                                   Eigen::MatrixXf& mask) const {
@@ -147,7 +149,7 @@ void ReplayBuffer::gatherContexts(const std::vector<int>& slots, int T, Eigen::M
         col.setZero();
         mask(k, b) = 0.0f;
       } else {
-        writeFeature(*this, j, col);
+        writeFeature(j, col);
         mask(k, b) = 1.0f;
         j = previousLink(j);
       }
@@ -157,7 +159,7 @@ void ReplayBuffer::gatherContexts(const std::vector<int>& slots, int T, Eigen::M
 
 void ReplayBuffer::gatherFeatures(const std::vector<int>& slots, Eigen::MatrixXf& features) const {
   features.resize(featureDim(), static_cast<Eigen::Index>(slots.size()));
-  for (size_t b = 0; b < slots.size(); ++b) writeFeature(*this, slots[b], features.col(b));
+  for (size_t b = 0; b < slots.size(); ++b) writeFeature(slots[b], features.col(b));
 }
 
 int ReplayBuffer::nextSlot(int slot) const {

@@ -1,5 +1,7 @@
 #include "cemrl/model/elbo.h"
 
+#include "cemrl/data/transition_features.h"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -19,7 +21,9 @@ ElboTerms Elbo<Scalar>::compute(GmmEncoder<Scalar>& encoder, Decoder<Scalar>& de
   const int O = dc.obs_dim, A = dc.action_dim, D = dc.latent_dim, S = dc.state_dims;
   const int K = encoder.config().num_classes;
   const Eigen::Index B = mask.cols();
-  if (targets.rows() != 2 * O + A + 1 || targets.cols() != B || eps.rows() != K * D ||
+  // The targets are the encoder's features (the decoder reads their first 2O + A + 1 rows).
+  if (targets.rows() != TransitionFeatures{O, A, encoder.config().previous_reward}.dim() ||
+      targets.cols() != B || eps.rows() != K * D ||
       eps.cols() != B || encoder.config().latent_dim != D) {
     throw std::invalid_argument("Elbo::compute: targets/eps do not fit the models");
   }

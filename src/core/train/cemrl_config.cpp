@@ -4,6 +4,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "cemrl/data/transition_features.h"
 #include "cemrl/env/environment.h"
 #include "cemrl/io/config_reader.h"
 
@@ -89,8 +90,9 @@ CemrlConfig CemrlConfig::fromYaml(const YAML::Node& root) {
   c.encoder.learned_prior = enc.get("learned_prior", c.encoder.learned_prior);
   c.encoder.prior_std = enc.get("prior_std", c.encoder.prior_std);
   c.encoder.variance_floor = enc.get("variance_floor", c.encoder.variance_floor);
+  c.encoder.previous_reward = enc.get("previous_reward", c.encoder.previous_reward);
   enc.finish();
-  c.encoder.input_dim = 2 * obs + act + 1;
+  c.encoder.input_dim = TransitionFeatures{obs, act, c.encoder.previous_reward}.dim();
   require(c.encoder.num_classes >= 1 && c.encoder.num_classes <= kMaxClasses &&
               c.encoder.latent_dim >= 1 && c.encoder.latent_dim <= kMaxLatent &&
               c.encoder.context_length >= 1 && c.encoder.context_length <= kMaxContext,

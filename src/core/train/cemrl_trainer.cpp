@@ -71,7 +71,8 @@ CemrlTrainer::CemrlTrainer(const CemrlConfig& config, std::string out_dir)
         "rewards changes the optimal policy; set it false or turn reward_centering off");
   }
   buffer_ = std::make_unique<ReplayBuffer>(config.train.buffer_capacity, env_->observationDim(),
-                                           env_->actionDim(), config.encoder.latent_dim);
+                                           env_->actionDim(), config.encoder.latent_dim,
+                                           config.encoder.previous_reward);
   reconstruction_ = std::make_unique<ReconstructionTrainer>(
       config.reconstruction, model_->encoder(), model_->decoder());
   if (pearl()) reconstruction_->setPearlContext(&pearl_context_);
@@ -388,7 +389,8 @@ void CemrlTrainer::resume() {
   const auto buffer_total = static_cast<uint64_t>(full.integer("trainer.buffer_total"));
   auto buffer = std::make_unique<ReplayBuffer>(config_.train.buffer_capacity,
                                                env_->observationDim(), env_->actionDim(),
-                                               config_.encoder.latent_dim);
+                                               config_.encoder.latent_dim,
+                                               config_.encoder.previous_reward);
   if (config_.train.snapshot_buffer) {
     if (full.has(kBufferSection)) {
       try {

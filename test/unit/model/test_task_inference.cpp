@@ -23,9 +23,10 @@ namespace {
 
 constexpr int kObs = 6, kAction = 3;
 
-EncoderConfig tickConfig(int T, std::vector<int> hidden) {
+EncoderConfig tickConfig(int T, std::vector<int> hidden, bool previous_reward = false) {
   EncoderConfig c;
-  c.input_dim = 2 * kObs + kAction + 1;
+  c.previous_reward = previous_reward;
+  c.input_dim = TransitionFeatures{kObs, kAction, previous_reward}.dim();
   c.hidden = std::move(hidden);
   c.num_classes = 2;
   c.latent_dim = 2;
@@ -81,10 +82,11 @@ Tick randomTick(std::mt19937_64& rng) {
   return t;
 }
 
-void checkAgainstWholeWindow(int T, std::vector<int> hidden, bool exact) {
+void checkAgainstWholeWindow(int T, std::vector<int> hidden, bool exact,
+                             bool previous_reward = false) {
   std::mt19937_64 rng(11);
-  GmmEncoder<float> encoder(tickConfig(T, std::move(hidden)), rng);
-  const int F = 2 * kObs + kAction + 1;
+  GmmEncoder<float> encoder(tickConfig(T, std::move(hidden), previous_reward), rng);
+  const int F = encoder.config().input_dim;
   Normalizer normalizer(F);
   Eigen::VectorXf mean(F), stddev(F);
   nn::fillNormal(mean, rng);
@@ -92,7 +94,8 @@ void checkAgainstWholeWindow(int T, std::vector<int> hidden, bool exact) {
   normalizer.set(mean, stddev);
 
   TaskInference inference(encoder, normalizer, kObs, kAction);
-  ContextWindow reference(T, kObs, kAction);
+  ContextWindow reference(T, kObs, kAction, previous_reward);
+  ASSERT_EQ(inference.window().featureDim(), F);
   int tick = 0;
   expectSameBelief(inference.infer(), wholeWindowBelief(encoder, normalizer, reference), exact,
                    tick);
@@ -121,10 +124,10 @@ void checkAgainstWholeWindow(int T, std::vector<int> hidden, bool exact) {
 // Whether the window's hidden products (width x T x the layer's input) all run on our
 // kernel, as gemm routes them; with T = 1 the window and the tick both take Eigen's
 // matrix-vector product, the same sums.
-bool exactOnThisBuild(int T, const std::vector<int>& hidden) {
+bool exactOnThisBuild(int T, const std::vector<int>& hidden, bool previous_reward = false) {
   if (!nn::haveSgemmKernel()) return false;
   if (T == 1) return true;
-  int input = 2 * kObs + kAction + 1;
+  int input = TransitionFeatures{kObs, kAction, previous_reward}.dim();
   for (int width : hidden) {
     if (!nn::sgemmKernelPays(width, T, input, false, false)) return false;
     input = width;
@@ -146,6 +149,8 @@ TEST(TaskInference, NewTransitionsOnlyGiveTheWholeWindowsBelief) {
   // Deeper than one of our kernel's depth blocks (256): a matrix-vector product would
   // sum in another order here.
   checkAgainstWholeWindow(10, {300, 470}, nn::haveSgemmKernel());
+  // encoder.previous_reward: the window's columns carry it across ticks and episodes.
+  checkAgainstWholeWindow(10, {40, 48, 32}, exactOnThisBuild(10, {40, 48, 32}, true), true);
 }
 
 TEST(TaskInference, NarrowLayersOnEigensKernelAgreeToRounding) {

@@ -1,5 +1,6 @@
 // The epoch loop end to end on a tiny problem: determinism, checkpoints, resume.
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -141,6 +142,29 @@ TEST(CemrlTrainer, WritesCheckpointsThatLoadAndCsv) {
   int lines = 0;
   for (std::string line; std::getline(csv, line);) ++lines;
   EXPECT_EQ(lines, 3) << "header and one row per epoch";
+}
+
+// encoder.previous_reward: one more encoder input, through collection, the ELBO steps,
+// relabelling, evaluation and the checkpoint.
+TEST(CemrlTrainer, PreviousRewardWidensTheEncoderAndReachesTheTraining) {
+  const CemrlConfig plain = CemrlConfig::fromText(kTinyConfig);
+  const CemrlConfig config = CemrlConfig::fromText(tinyConfigWith("encoder", "previous_reward: true"));
+  ASSERT_TRUE(config.encoder.previous_reward);
+  ASSERT_EQ(config.encoder.input_dim, plain.encoder.input_dim + 1);
+  const std::string dir = freshDir("previous_reward");
+  CemrlTrainer trainer(config, dir);
+  EpochLog last, reference_last;
+  trainer.run([&](const EpochLog& log) { last = log; });
+  auto loaded = CemrlModel::load(dir + "/model.ckpt");
+  EXPECT_TRUE(loaded->config().encoder.previous_reward);
+  EXPECT_EQ(loaded->normalizer().dim(), config.encoder.input_dim);
+  EXPECT_EQ(allWeights(*loaded), allWeights(trainer.model()));
+  CemrlTrainer reference(plain, freshDir("previous_reward_plain"));
+  reference.run([&](const EpochLog& log) { reference_last = log; });
+  // The same seed and data but for the extra input: other weights and evaluations.
+  EXPECT_NE(allWeights(trainer.model()), allWeights(reference.model()));
+  EXPECT_TRUE(std::isfinite(last.eval_switch.mean_return));
+  EXPECT_NE(last.eval_switch.mean_return, reference_last.eval_switch.mean_return);
 }
 
 // progress.csv of a run: column name -> the values of its rows, in order.
