@@ -40,6 +40,9 @@ encoder:
   context_length: 10          # T transitions
   learned_prior: false        # false: p(z|k) = N(k, prior_std^2)
   prior_std: 0.5
+  # previous_reward: false    # true: each context transition also carries the reward before
+                              # it; fewer stalls at the mirror goal on two seeds, not kept
+                              # (docs/runs/cheetah_non_stationary_vel_previous_reward_269k)
 decoder:
   hidden: [200, 200]
   # state_dims: 20            # leading next-state dims predicted (default: all)
