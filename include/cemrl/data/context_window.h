@@ -24,14 +24,13 @@ class ContextWindow {
 
   int length() const { return count_; }
   int capacity() const { return T_; }
-  const TransitionFeatures& featureLayout() const { return layout_; }
   int featureDim() const { return layout_.dim(); }
   // featureDim x T raw features and the T x 1 mask.
   const Eigen::MatrixXf& features() const { return features_; }
   const Eigen::MatrixXf& mask() const { return mask_; }
 
  private:
-  int T_, obs_dim_, action_dim_;
+  int T_;
   TransitionFeatures layout_;
   int count_ = 0;
   float last_reward_ = 0.0f;  // of the latest push since clear()

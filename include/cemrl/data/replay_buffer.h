@@ -43,7 +43,6 @@ class ReplayBuffer {
   int actionDim() const { return action_dim_; }
   int latentDim() const { return latent_dim_; }
   // Encoder input per transition: [s, a, r, s'] (and the previous reward).
-  const TransitionFeatures& featureLayout() const { return layout_; }
   int featureDim() const { return layout_.dim(); }
   uint64_t totalAdded() const { return total_added_; }
 

@@ -8,10 +8,7 @@ namespace cemrl {
 
 ContextWindow::ContextWindow(int context_length, int obs_dim, int action_dim,
                              bool previous_reward)
-    : T_(context_length),
-      obs_dim_(obs_dim),
-      action_dim_(action_dim),
-      layout_{obs_dim, action_dim, previous_reward} {
+    : T_(context_length), layout_{obs_dim, action_dim, previous_reward} {
   if (T_ < 1) throw std::invalid_argument("ContextWindow: context length must be >= 1");
   features_ = Eigen::MatrixXf::Zero(featureDim(), T_);
   mask_ = Eigen::MatrixXf::Zero(T_, 1);
@@ -27,9 +24,10 @@ void ContextWindow::clear() {
 void ContextWindow::push(const Eigen::Ref<const Eigen::VectorXf>& state,
                          const Eigen::Ref<const Eigen::VectorXf>& action, float reward,
                          const Eigen::Ref<const Eigen::VectorXf>& next_state) {
-  if (state.size() != obs_dim_ || next_state.size() != obs_dim_ || action.size() != action_dim_) {
-    throw std::invalid_argument("ContextWindow::push: expected " + std::to_string(obs_dim_) +
-                                "/" + std::to_string(action_dim_) + " entries, got " +
+  const int obs = layout_.obs_dim, act = layout_.action_dim;
+  if (state.size() != obs || next_state.size() != obs || action.size() != act) {
+    throw std::invalid_argument("ContextWindow::push: expected " + std::to_string(obs) + "/" +
+                                std::to_string(act) + " entries, got " +
                                 std::to_string(state.size()) + "/" + std::to_string(action.size()));
   }
   if (!state.allFinite() || !action.allFinite() || !next_state.allFinite() ||

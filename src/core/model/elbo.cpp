@@ -1,11 +1,11 @@
 #include "cemrl/model/elbo.h"
 
-#include "cemrl/data/transition_features.h"
-
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
+
+#include "cemrl/data/transition_features.h"
 
 namespace cemrl {
 
