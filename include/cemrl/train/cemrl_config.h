@@ -35,6 +35,11 @@ struct TrainLoopConfig {
   int buffer_capacity = 1000000;
   int collect_episodes = 20;    // per epoch, each on a random training task
   int collect_steps = 0;        // steps per collection episode; 0: the env's episode length
+  // The first this many of each epoch's collection episodes act with the policy's mean
+  // (train.deterministic_collect_episodes), as evaluation and the nodes do, the rest with
+  // samples; 0 (released): all with samples. So the buffer holds the states the mean
+  // action leads to, and SAC learns what to do there.
+  int deterministic_collect_episodes = 0;
   int sac_steps = 2000;         // per epoch
   int sac_batch_size = 256;
   int checkpoint_every = 1;     // epochs

@@ -172,6 +172,8 @@ CemrlConfig CemrlConfig::fromYaml(const YAML::Node& root) {
   t.buffer_capacity = tr.get("buffer_capacity", t.buffer_capacity);
   t.collect_episodes = tr.get("collect_episodes", t.collect_episodes);
   t.collect_steps = tr.get("collect_steps", t.collect_steps);
+  t.deterministic_collect_episodes =
+      tr.get("deterministic_collect_episodes", t.deterministic_collect_episodes);
   t.sac_steps = tr.get("sac_steps", t.sac_steps);
   t.sac_batch_size = tr.get("sac_batch_size", t.sac_batch_size);
   t.checkpoint_every = tr.get("checkpoint_every", t.checkpoint_every);
@@ -192,6 +194,11 @@ CemrlConfig CemrlConfig::fromYaml(const YAML::Node& root) {
               t.collect_episodes >= 0 && t.collect_steps >= 0 && t.sac_steps >= 0 &&
               t.sac_batch_size >= 1 && t.sac_batch_size <= kMaxBatch && t.checkpoint_every >= 1,
           "train: counts must be >= 0 (buffer_capacity, sac_batch_size, checkpoint_every >= 1)");
+  require(t.deterministic_collect_episodes >= 0 &&
+              t.deterministic_collect_episodes <= t.collect_episodes,
+          "train.deterministic_collect_episodes must be in [0, collect_episodes]");
+  require(t.deterministic_collect_episodes == 0 || t.context_mode == ContextMode::Cemrl,
+          "train.deterministic_collect_episodes: pearl mode collects with posterior samples only");
   require(t.pearl_episodes_per_task >= 1 && t.pearl_episodes_per_task <= kMaxContext,
           "train.pearl_episodes_per_task must be in [1, " + std::to_string(kMaxContext) + "]");
   c.sac.seed = t.seed;

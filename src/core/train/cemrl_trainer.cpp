@@ -146,13 +146,14 @@ double CemrlTrainer::collect(int episodes, int steps) {
     // Episode seeds are a function of the run seed and the episode number.
     const Transition* t = &env_->reset(config_.train.seed * 1000003ULL + episode);
     inference.reset();
+    const bool deterministic = e < config_.train.deterministic_collect_episodes;
     double episode_return = 0;
     for (int k = 0; k < steps && !env_->episodeOver(); ++k) {
       obs_z.topRows(O) = t->next_state.cast<float>();
       obs_z.bottomRows(D) = inference.infer().z;
       task[0] = static_cast<float>(env_->currentTask().params[0]);
       ablation_.apply(obs_z.bottomRows(D), task);
-      action = model_->sac().act(obs_z, false, rng_).cast<double>();
+      action = model_->sac().act(obs_z, deterministic, rng_).cast<double>();
       t = &env_->step(action);
       episode_return += t->reward;
       if (t->diverged) break;  // its next_state is not a real successor: drop it

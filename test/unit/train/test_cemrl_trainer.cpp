@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <random>
 #include <set>
 #include <sstream>
 #include <string>
@@ -185,6 +186,42 @@ std::map<std::string, std::vector<std::string>> readCsv(const std::string& path)
     }
   }
   return columns;
+}
+
+// train.deterministic_collect_episodes: the first N of an epoch's collection episodes act
+// with the policy's mean, as evaluation and the nodes do; the others with samples.
+TEST(CemrlTrainer, DeterministicCollectEpisodesActWithThePolicysMean) {
+  EXPECT_EQ(CemrlConfig::fromText("").train.deterministic_collect_episodes, 0);
+  EXPECT_THROW(CemrlConfig::fromText(tinyConfigWith("train", "deterministic_collect_episodes: 3")),
+               std::invalid_argument);  // more than collect_episodes (2)
+  EXPECT_THROW(CemrlConfig::fromText(tinyConfigWith(
+                   "train", "context_mode: pearl, deterministic_collect_episodes: 1")),
+               std::invalid_argument);
+  // With z held at 0 the acting input is [s; 0], which the stored transitions give back.
+  CemrlConfig config = CemrlConfig::fromText(std::string(kTinyConfig) + "ablation: {constant_z: true}\n");
+  config.train.collect_episodes = 3;
+  config.train.deterministic_collect_episodes = 2;
+  CemrlTrainer untrained(config, freshDir("det_collect_init"));  // the policy of epoch 1's collection
+  CemrlTrainer a(config, freshDir("det_collect"));
+  a.runEpoch();
+  const ReplayBuffer& buffer = a.buffer();
+  ASSERT_EQ(buffer.size(), 3 * 40);
+  std::mt19937_64 rng(0);
+  Eigen::MatrixXf in = Eigen::MatrixXf::Zero(buffer.obsDim() + 1, 1);
+  std::vector<uint64_t> episodes;
+  std::map<uint64_t, float> worst;  // per episode: largest |stored action - mean action|
+  for (int i = 0; i < buffer.size(); ++i) {
+    const int slot = buffer.slot(i);
+    const uint64_t e = buffer.episode(slot);
+    if (episodes.empty() || episodes.back() != e) episodes.push_back(e);
+    in.topRows(buffer.obsDim()) = buffer.states().col(slot);
+    const Eigen::VectorXf mean = untrained.model().sac().act(in, true, rng);
+    worst[e] = std::max(worst[e], (buffer.actions().col(slot) - mean).cwiseAbs().maxCoeff());
+  }
+  ASSERT_EQ(episodes.size(), 3u);
+  EXPECT_LT(worst[episodes[0]], 1e-6f);
+  EXPECT_LT(worst[episodes[1]], 1e-6f);
+  EXPECT_GT(worst[episodes[2]], 1e-2f) << "the last episode acts with samples";
 }
 
 TEST(CemrlTrainer, DirectionRunsLogWhetherTheirClassesSeparate) {
