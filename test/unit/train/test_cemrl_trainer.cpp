@@ -192,16 +192,20 @@ std::map<std::string, std::vector<std::string>> readCsv(const std::string& path)
 // with the policy's mean, as evaluation and the nodes do; the others with samples.
 TEST(CemrlTrainer, DeterministicCollectEpisodesActWithThePolicysMean) {
   EXPECT_EQ(CemrlConfig::fromText("").train.deterministic_collect_episodes, 0);
-  EXPECT_THROW(CemrlConfig::fromText(tinyConfigWith("train", "deterministic_collect_episodes: 3")),
-               std::invalid_argument);  // more than collect_episodes (2)
+  // More than collect_episodes (2), and in pearl mode.
+  EXPECT_THROW(
+      CemrlConfig::fromText(tinyConfigWith("train", "deterministic_collect_episodes: 3")),
+      std::invalid_argument);
   EXPECT_THROW(CemrlConfig::fromText(tinyConfigWith(
                    "train", "context_mode: pearl, deterministic_collect_episodes: 1")),
                std::invalid_argument);
   // With z held at 0 the acting input is [s; 0], which the stored transitions give back.
-  CemrlConfig config = CemrlConfig::fromText(std::string(kTinyConfig) + "ablation: {constant_z: true}\n");
+  CemrlConfig config =
+      CemrlConfig::fromText(std::string(kTinyConfig) + "ablation: {constant_z: true}\n");
   config.train.collect_episodes = 3;
   config.train.deterministic_collect_episodes = 2;
-  CemrlTrainer untrained(config, freshDir("det_collect_init"));  // the policy of epoch 1's collection
+  // Not run: its policy is the one epoch 1 of `a` collects with.
+  CemrlTrainer untrained(config, freshDir("det_collect_init"));
   CemrlTrainer a(config, freshDir("det_collect"));
   a.runEpoch();
   const ReplayBuffer& buffer = a.buffer();
