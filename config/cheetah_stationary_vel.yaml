@@ -80,7 +80,7 @@ train:
   buffer_capacity: 1000000
   collect_episodes: 16         # per epoch, each on a random training task (released: 40)
   # deterministic_collect_episodes: 0  # of the 16 acting with the policy's mean; 8 tried:
-                              # fewer runaway episodes before 100k (docs/results.md)
+                              # better before 100k, worse after (docs/results.md)
   sac_steps: 2000             # per epoch: 0.6 updates per env step (released: 0.25)
   sac_batch_size: 256
   checkpoint_every: 1         # epochs
