@@ -38,8 +38,13 @@ struct TrainLoopConfig {
   // The first this many of each epoch's collection episodes act with the policy's mean
   // (train.deterministic_collect_episodes), as evaluation and the nodes do, the rest with
   // samples; 0 (released): all with samples. So the buffer holds the states the mean
-  // action leads to, and SAC learns what to do there.
+  // action leads to, and SAC learns what to do there. On cheetah-stationary-vel 8 of 16
+  // helped before 100k and hurt after, once the target entropy fell (docs/results.md).
   int deterministic_collect_episodes = 0;
+  // Episodes that start at or past this many env steps all sample
+  // (train.deterministic_collect_until_steps; 0: no limit), so the mean-action episodes
+  // can be kept to a run's wide-policy phase.
+  uint64_t deterministic_collect_until_steps = 0;
   int sac_steps = 2000;         // per epoch
   int sac_batch_size = 256;
   int checkpoint_every = 1;     // epochs

@@ -174,6 +174,9 @@ CemrlConfig CemrlConfig::fromYaml(const YAML::Node& root) {
   t.collect_steps = tr.get("collect_steps", t.collect_steps);
   t.deterministic_collect_episodes =
       tr.get("deterministic_collect_episodes", t.deterministic_collect_episodes);
+  const auto until = tr.get("deterministic_collect_until_steps", int64_t{0});
+  require(until >= 0, "train.deterministic_collect_until_steps must be >= 0 (0: no limit)");
+  t.deterministic_collect_until_steps = static_cast<uint64_t>(until);
   t.sac_steps = tr.get("sac_steps", t.sac_steps);
   t.sac_batch_size = tr.get("sac_batch_size", t.sac_batch_size);
   t.checkpoint_every = tr.get("checkpoint_every", t.checkpoint_every);

@@ -146,7 +146,9 @@ double CemrlTrainer::collect(int episodes, int steps) {
     // Episode seeds are a function of the run seed and the episode number.
     const Transition* t = &env_->reset(config_.train.seed * 1000003ULL + episode);
     inference.reset();
-    const bool deterministic = e < config_.train.deterministic_collect_episodes;
+    const uint64_t until = config_.train.deterministic_collect_until_steps;
+    const bool deterministic = e < config_.train.deterministic_collect_episodes &&
+                               (until == 0 || model_->env_steps < until);
     double episode_return = 0;
     for (int k = 0; k < steps && !env_->episodeOver(); ++k) {
       obs_z.topRows(O) = t->next_state.cast<float>();

@@ -188,6 +188,40 @@ std::map<std::string, std::vector<std::string>> readCsv(const std::string& path)
   return columns;
 }
 
+// kTinyConfig with z held at 0: the acting input is [s; 0], which the stored transitions
+// give back.
+CemrlConfig tinyConstantZConfig() {
+  return CemrlConfig::fromText(std::string(kTinyConfig) + "ablation: {constant_z: true}\n");
+}
+
+// The collection of epoch 1 of a run of `config` (tinyConstantZConfig's ablation): per
+// collection episode in order, the largest |stored action - the policy's mean action|.
+std::vector<float> collectedDistanceFromTheMeanAction(const CemrlConfig& config,
+                                                      const std::string& name) {
+  // Not run: its policy is the one epoch 1 of `a` collects with.
+  CemrlTrainer untrained(config, freshDir(name + "_init"));
+  CemrlTrainer a(config, freshDir(name));
+  a.runEpoch();
+  const ReplayBuffer& buffer = a.buffer();
+  EXPECT_EQ(buffer.size(), config.train.collect_episodes * config.env.episode_length);
+  std::mt19937_64 rng(0);
+  Eigen::MatrixXf in = Eigen::MatrixXf::Zero(buffer.obsDim() + 1, 1);
+  std::vector<uint64_t> episodes;
+  std::vector<float> worst;
+  for (int i = 0; i < buffer.size(); ++i) {
+    const int slot = buffer.slot(i);
+    if (episodes.empty() || episodes.back() != buffer.episode(slot)) {
+      episodes.push_back(buffer.episode(slot));
+      worst.push_back(0.0f);
+    }
+    in.topRows(buffer.obsDim()) = buffer.states().col(slot);
+    const Eigen::VectorXf mean = untrained.model().sac().act(in, true, rng);
+    worst.back() =
+        std::max(worst.back(), (buffer.actions().col(slot) - mean).cwiseAbs().maxCoeff());
+  }
+  return worst;
+}
+
 // train.deterministic_collect_episodes: the first N of an epoch's collection episodes act
 // with the policy's mean, as evaluation and the nodes do; the others with samples.
 TEST(CemrlTrainer, DeterministicCollectEpisodesActWithThePolicysMean) {
@@ -199,33 +233,36 @@ TEST(CemrlTrainer, DeterministicCollectEpisodesActWithThePolicysMean) {
   EXPECT_THROW(CemrlConfig::fromText(tinyConfigWith(
                    "train", "context_mode: pearl, deterministic_collect_episodes: 1")),
                std::invalid_argument);
-  // With z held at 0 the acting input is [s; 0], which the stored transitions give back.
-  CemrlConfig config =
-      CemrlConfig::fromText(std::string(kTinyConfig) + "ablation: {constant_z: true}\n");
+  CemrlConfig config = tinyConstantZConfig();
   config.train.collect_episodes = 3;
   config.train.deterministic_collect_episodes = 2;
-  // Not run: its policy is the one epoch 1 of `a` collects with.
-  CemrlTrainer untrained(config, freshDir("det_collect_init"));
-  CemrlTrainer a(config, freshDir("det_collect"));
-  a.runEpoch();
-  const ReplayBuffer& buffer = a.buffer();
-  ASSERT_EQ(buffer.size(), 3 * 40);
-  std::mt19937_64 rng(0);
-  Eigen::MatrixXf in = Eigen::MatrixXf::Zero(buffer.obsDim() + 1, 1);
-  std::vector<uint64_t> episodes;
-  std::map<uint64_t, float> worst;  // per episode: largest |stored action - mean action|
-  for (int i = 0; i < buffer.size(); ++i) {
-    const int slot = buffer.slot(i);
-    const uint64_t e = buffer.episode(slot);
-    if (episodes.empty() || episodes.back() != e) episodes.push_back(e);
-    in.topRows(buffer.obsDim()) = buffer.states().col(slot);
-    const Eigen::VectorXf mean = untrained.model().sac().act(in, true, rng);
-    worst[e] = std::max(worst[e], (buffer.actions().col(slot) - mean).cwiseAbs().maxCoeff());
-  }
-  ASSERT_EQ(episodes.size(), 3u);
-  EXPECT_LT(worst[episodes[0]], 1e-6f);
-  EXPECT_LT(worst[episodes[1]], 1e-6f);
-  EXPECT_GT(worst[episodes[2]], 1e-2f) << "the last episode acts with samples";
+  const std::vector<float> worst = collectedDistanceFromTheMeanAction(config, "det_collect");
+  ASSERT_EQ(worst.size(), 3u);
+  EXPECT_LT(worst[0], 1e-6f);
+  EXPECT_LT(worst[1], 1e-6f);
+  EXPECT_GT(worst[2], 1e-2f) << "the last episode acts with samples";
+}
+
+// train.deterministic_collect_until_steps: an episode that starts at or past that many env
+// steps samples, whatever its place in the epoch.
+TEST(CemrlTrainer, DeterministicCollectStopsAtItsStepLimit) {
+  EXPECT_EQ(CemrlConfig::fromText("").train.deterministic_collect_until_steps, 0u);
+  EXPECT_THROW(
+      CemrlConfig::fromText(tinyConfigWith("train", "deterministic_collect_until_steps: -1")),
+      std::invalid_argument);
+  EXPECT_EQ(CemrlConfig::fromText(tinyConfigWith("train", "deterministic_collect_until_steps: 40"))
+                .train.deterministic_collect_until_steps,
+            40u);
+  CemrlConfig config = tinyConstantZConfig();
+  config.train.collect_episodes = 3;
+  config.train.deterministic_collect_episodes = 2;
+  // Episodes of 40 steps: the first starts at step 0, the second at 40, past the limit.
+  config.train.deterministic_collect_until_steps = 40;
+  const std::vector<float> worst = collectedDistanceFromTheMeanAction(config, "det_until");
+  ASSERT_EQ(worst.size(), 3u);
+  EXPECT_LT(worst[0], 1e-6f);
+  EXPECT_GT(worst[1], 1e-2f) << "the second episode starts at the limit and samples";
+  EXPECT_GT(worst[2], 1e-2f);
 }
 
 TEST(CemrlTrainer, DirectionRunsLogWhetherTheirClassesSeparate) {
