@@ -206,12 +206,10 @@ std::vector<float> collectedDistanceFromTheMeanAction(const CemrlConfig& config,
   EXPECT_EQ(buffer.size(), config.train.collect_episodes * config.env.episode_length);
   std::mt19937_64 rng(0);
   Eigen::MatrixXf in = Eigen::MatrixXf::Zero(buffer.obsDim() + 1, 1);
-  std::vector<uint64_t> episodes;
   std::vector<float> worst;
   for (int i = 0; i < buffer.size(); ++i) {
     const int slot = buffer.slot(i);
-    if (episodes.empty() || episodes.back() != buffer.episode(slot)) {
-      episodes.push_back(buffer.episode(slot));
+    if (i == 0 || buffer.episode(slot) != buffer.episode(buffer.slot(i - 1))) {
       worst.push_back(0.0f);
     }
     in.topRows(buffer.obsDim()) = buffer.states().col(slot);
@@ -256,7 +254,7 @@ TEST(CemrlTrainer, DeterministicCollectStopsAtItsStepLimit) {
   CemrlConfig config = tinyConstantZConfig();
   config.train.collect_episodes = 3;
   config.train.deterministic_collect_episodes = 2;
-  // Episodes of 40 steps: the first starts at step 0, the second at 40, past the limit.
+  // Episodes of 40 steps: the first starts at step 0, the second at 40, the limit.
   config.train.deterministic_collect_until_steps = 40;
   const std::vector<float> worst = collectedDistanceFromTheMeanAction(config, "det_until");
   ASSERT_EQ(worst.size(), 3u);
