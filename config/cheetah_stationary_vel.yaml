@@ -82,7 +82,7 @@ train:
   # deterministic_collect_episodes: 0  # of the 16 acting with the policy's mean; 8 tried:
                               # better before 100k, worse after (docs/results.md)
   # deterministic_collect_until_steps: 0  # env steps, 0: no limit; 8 of 16 until 100000
-                              # tried: better before 100k, level after
+                              # tried: better before 100k, a little behind at 502k
   sac_steps: 2000             # per epoch: 0.6 updates per env step (released: 0.25)
   sac_batch_size: 256
   checkpoint_every: 1         # epochs
