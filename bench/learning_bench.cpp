@@ -45,7 +45,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using Widths = std::vector<long>;
 
-// Cheetah shapes (cemrl.md sections 6-7).
+// Cheetah shapes (docs/training.md, Environments; the config files).
 constexpr int kObs = 20;
 constexpr int kAction = 6;
 constexpr int kLatent = 1;

@@ -4,7 +4,7 @@
 usage: plot_training.py RUN_DIR/progress.csv [--out curve.png] [--reference NAME]
 
 Return with task switches inside evaluation episodes and without, against environment
-steps, with the released CEMRL results (cemrl.md section 8) as reference points; and the
+steps, with the released CEMRL results (docs/results.md) as reference points; and the
 velocity-tracking error, ELBO terms and SAC temperature.
 """
 import argparse

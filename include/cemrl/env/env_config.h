@@ -10,7 +10,7 @@
 
 namespace cemrl {
 
-// How the training and test task sets are drawn (cemrl.md section 6).
+// How the training and test task sets are drawn (docs/training.md, Environments).
 struct TaskSetConfig {
   TaskFamily family = TaskFamily::GoalVelocity;
   // More than one base task (cheetah-mixed-tasks): all of them, `family` first. Empty:
@@ -70,7 +70,7 @@ struct EnvConfig {
   int episode_length = 800;  // steps, then the episode is truncated
   int frame_skip = 5;        // physics steps per env step
   double ctrl_cost_weight = 0.05;
-  // Reward terms on top of the task's and the control cost (cemrl.md section 6). The
+  // Reward terms on top of the task's and the control cost (docs/training.md, Environments). The
   // defaults add nothing (half_cheetah); walker2d, hopper and ant set them.
   double direction_reward_weight = 1.0;  // direction tasks: weight * dir * v_x (ant: 10)
   double alive_bonus = 0.0;              // added every step (walker2d, hopper, ant: 1)

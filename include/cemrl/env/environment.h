@@ -16,7 +16,7 @@
 namespace cemrl {
 
 // A non-stationary MuJoCo task environment: the robot, the task sets, the trigger that
-// changes the task inside an episode, and the reward of cemrl.md section 6:
+// changes the task inside an episode, and the reward of docs/training.md (Environments):
 //   velocity:  -|v_x - v_goal|            - ctrl_cost_weight * sum a^2
 //   direction: direction_reward_weight * dir * v_x - ctrl_cost_weight * sum a^2
 //   rollover, stand-up (cheetah-mixed-tasks): see task_reward.h

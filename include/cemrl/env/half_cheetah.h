@@ -4,7 +4,7 @@
 
 namespace cemrl {
 
-// Planar half-cheetah. Observation as in the released CEMRL code (cemrl.md section 6):
+// Planar half-cheetah. Observation as in the released CEMRL code (docs/training.md, Environments):
 // qpos without rootx (8), torso position (3), qvel (9): 20 values.
 class HalfCheetah : public PlanarRobot {
  public:

@@ -7,7 +7,7 @@
 namespace cemrl {
 
 // Planar hopper (models/hopper.xml). Observation in the layout of the half-cheetah
-// (cemrl.md section 6): qpos without rootx (5), torso position (3), qvel (6): 14
+// (docs/training.md, Environments): qpos without rootx (5), torso position (3), qvel (6): 14
 // values. Healthy (model_facts.md) while the state is finite, |s[2:]| < 100 for
 // s = (qpos, qvel) (everything but rootx and rootz positions), z > 0.7
 // (z = qpos[rootz], the torso height) and |qpos[rooty]| < 0.2; the z range can be

@@ -9,7 +9,7 @@ namespace cemrl {
 
 // What half_cheetah, walker2d and hopper share: a torso on the rootx / rootz / rooty
 // slide-slide-hinge chain, the other joints actuated in order, and the observation of
-// the released half-cheetah code (cemrl.md section 6): qpos without rootx, the torso's
+// the released half-cheetah code (docs/training.md, Environments): qpos without rootx, the torso's
 // position (3), qvel.
 class PlanarRobot : public Robot {
  public:

@@ -52,7 +52,7 @@ class Robot {
 // hopper, ant).
 std::unique_ptr<Robot> makeRobot(const std::string& name, const MujocoSim& sim);
 
-// The contact cost's sum (cemrl.md section 6, ant): over all bodies and the six
+// The contact cost's sum (docs/training.md, Environments: the ant): over all bodies and the six
 // components of MuJoCo's cfrc_ext (external force on the body, com-based), each
 // clipped to [-1, 1], the sum of squares. MuJoCo 2.2's mj_step does not compute
 // cfrc_ext (only sensors that need it do), so this runs mj_rnePostConstraint on the

@@ -11,7 +11,7 @@ struct StepMeasures {
   double height = 0.0;            // m: torso height above its initial height, after the step
 };
 
-// The task's share of the reward (cemrl.md section 6), control cost
+// The task's share of the reward (docs/training.md, Environments), control cost
 // ctrl_cost_weight * sum_sq_action subtracted:
 //   goal_velocity:  -|v_x - v_goal|
 //   goal_direction: direction_weight * dir * v_x

@@ -5,7 +5,7 @@
 namespace cemrl {
 
 // Planar walker2d (models/walker2d.xml). Observation in the layout of the half-cheetah
-// (cemrl.md section 6): qpos without rootx (8), torso position (3), qvel (9): 20
+// (docs/training.md, Environments): qpos without rootx (8), torso position (3), qvel (9): 20
 // values. Healthy while 0.8 < z < 2 (z = qpos[rootz], the torso height) and
 // |qpos[rooty]| < 1 (model_facts.md); the z range can be replaced.
 class Walker2d : public PlanarRobot {

@@ -4,7 +4,7 @@
 
 namespace cemrl::nn {
 
-// Product of N Gaussian factors per row (cemrl.md sec. 2): the encoder gives, for each
+// Product of N Gaussian factors per row (paper Sec. 5.4): the encoder gives, for each
 // of the N context transitions of a sample, a mean and a variance per (class, latent
 // dim) row. Factors of sample b are the N consecutive columns b*N .. b*N+N-1, so the
 // inputs are R x (N*B) and the fused outputs R x B:

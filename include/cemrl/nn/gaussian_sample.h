@@ -7,7 +7,7 @@ namespace cemrl::nn {
 // Reparameterised draw z = mu + sqrt(var) * eps with eps ~ N(0, 1) given by the
 // caller (so the draw is reproducible and testable). dz/dmu = 1,
 // dz/dvar = eps / (2 sqrt(var)). Note: the released code used var as the scale; we use
-// the standard deviation sqrt(var) (cemrl.md sec. 2).
+// the standard deviation sqrt(var) (paper Sec. 5.4).
 template <typename Scalar>
 class GaussianSample {
  public:

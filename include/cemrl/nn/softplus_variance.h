@@ -5,7 +5,7 @@
 
 namespace cemrl::nn {
 
-// Variance head var = softplus(x) + floor (encoder, cemrl.md sec. 2). The floor keeps
+// Variance head var = softplus(x) + floor (encoder, paper Sec. 5.4). The floor keeps
 // 1/var finite in the product-of-Gaussians fusion; dvar/dx = sigmoid(x).
 template <typename Scalar>
 class SoftplusVariance {
