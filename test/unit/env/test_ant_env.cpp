@@ -73,7 +73,7 @@ TEST(AntEnv, ShippedConfigsSayTheRobotsSettings) {
     EXPECT_EQ(env.actionDim(), kAct);
     EXPECT_NEAR(env.dt(), kDt, 1e-15);
     const CemrlConfig full = CemrlConfig::fromFile(packageDir() + "/config/" + name + ".yaml");
-    EXPECT_GE(full.encoder.context_length, 20) << "the released code's ant settings use T = 20-30 (config/ant_non_stationary_vel.yaml)";
+    EXPECT_GE(full.encoder.context_length, 20) << "the released code's ant: T = 20-30";
     EXPECT_LE(full.encoder.context_length, 30);
     EXPECT_EQ(full.encoder.num_classes, dir ? 2 : 1);
     EXPECT_EQ(full.sac.obs_dim, kObs);
