@@ -64,7 +64,7 @@ TEST(HopperEnv, ShippedConfigsSayTheRobotsSettings) {
     ASSERT_EQ(c.healthy_z_range.size(), 2u);
     EXPECT_DOUBLE_EQ(c.healthy_z_range[0], 0.7);
     EXPECT_TRUE(std::isinf(c.healthy_z_range[1]) && c.healthy_z_range[1] > 0);
-    EXPECT_TRUE(c.terminate_when_unhealthy) << "healthy-state termination, as the released hopper (docs/training.md, Environments)";
+    EXPECT_TRUE(c.terminate_when_unhealthy) << "healthy-state termination (docs/training.md)";
     EXPECT_DOUBLE_EQ(c.reset_noise_qpos, 0.005);
     EXPECT_DOUBLE_EQ(c.reset_noise_qvel, 0.005);
     EXPECT_EQ(c.reset_noise_qvel_distribution, NoiseDistribution::Uniform);
