@@ -125,6 +125,10 @@ if(CATKIN_ENABLE_TESTING)
   if(TARGET train_test_select_model)
     add_dependencies(train_test_select_model cemrl_eval)
   endif()
+  # And the seed-protocol test, for cemrl_eval's refusal of a seed.
+  if(TARGET train_test_eval_seeds)
+    add_dependencies(train_test_eval_seeds cemrl_eval)
+  endif()
 
   # test/ros/<name>.test with a test/ros/<name>.cpp is a rostest driven by that gtest
   # node; a .test without one (hztest and the like) runs as it is.

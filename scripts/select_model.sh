@@ -24,6 +24,11 @@
 # merged).
 # The deterministic policy's return moves a lot from one epoch to the next (see
 # docs/results.md), so the last epoch is not always a good one to ship.
+# Seeds: cemrl_eval --tasks train seeds episode e with (1000000 + e) + 2^63, and every
+# test episode (the reported numbers: 1000000 + e, scripts/results.sh) lies below 2^63.
+# For direction and mixed tasks both splits hold the same tasks, so the seeds are what
+# keeps the selection episodes apart from the reported ones; an evaluator whose output
+# does not state them (an older cemrl_eval) is refused.
 set -euo pipefail
 export PATH=/usr/bin:/bin:${PATH}
 
@@ -65,6 +70,12 @@ held_share() {  # cemrl_eval's output -> its held percentage, or - without one
 score() {  # model, index -> the model's table line in $work/index
   local m=$1 fixed_out switching_out epoch steps fixed switching held cls
   fixed_out=$("$eval_bin" --checkpoint "$m" --episodes "$episodes" --tasks train --no-switch)
+  grep -q '^on the training tasks, episode seeds (.*) + 2^63' <<<"$fixed_out" || {
+    echo "select_model.sh: $eval_bin does not report selection seeds apart from the test" \
+      "episodes' ('on the training tasks, episode seeds (...) + 2^63'): an older" \
+      "cemrl_eval would pick on test episodes; rebuild it (scripts/cemrl.sh build)" >&2
+    exit 1
+  }
   epoch=$(head -n 1 <<<"$fixed_out" | sed -E 's/.*epoch ([0-9]+)\).*/\1/')
   steps=$(head -n 1 <<<"$fixed_out" | sed -E 's/.*, ([0-9]+) env steps.*/\1/')
   fixed=$(mean_return <<<"$fixed_out")
@@ -78,7 +89,7 @@ score() {  # model, index -> the model's table line in $work/index
   mv "$work/$2.tmp" "$work/$2"
 }
 
-echo "# cemrl_eval --tasks train --episodes $episodes: epoch env_steps fixed switching mean held% classes file" >"$work/table"
+echo "# cemrl_eval --tasks train --episodes $episodes (episode seeds (1000000 + e) + 2^63, no test episode's): epoch env_steps fixed switching mean held% classes file" >"$work/table"
 printed=0
 flush() {  # prints the finished lines that follow the printed ones, in epoch order
   while [ $printed -lt ${#models[@]} ] && [ -f "$work/$printed" ]; do

@@ -57,7 +57,10 @@ int run(int argc, char** argv) {
                "change the task by the config's env.trigger, as in training (the "
                "continual-direction landmark), instead of eval.switching")
       ->excludes(fixed);
-  app.add_option("--seed", seed, "seed of the first episode (then +1 per episode)");
+  app.add_option("--seed", seed,
+                 "seed of the first episode (then +1 per episode); below 2^63 minus the "
+                 "episodes: --tasks train sets bit 63 of every episode seed, so that no "
+                 "selection episode is a test episode");
   app.add_option("--trace", trace_path, "write every tick (goal, velocity, reward, belief) to this CSV");
   app.add_option("--ablation", ablation,
                  "the z the policy sees: config (the checkpoint's ablation section), none "
@@ -82,6 +85,8 @@ int run(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   // Errors propagate to guardedMain, which prints them and exits with status 1.
+  // The seed range first: a refused --seed should not wait for the checkpoint to load.
+  cemrl::checkEpisodeSeeds(seed, episodes);
   auto model = cemrl::CemrlModel::load(checkpoint);
   const cemrl::CemrlConfig& config = model->config();
   const int K = config.encoder.num_classes;
@@ -119,7 +124,15 @@ int run(int argc, char** argv) {
                                cemrl::toString(config.env.trigger.mode) + ")").c_str()
                             : "task switches inside episodes");
   if (stochastic) std::printf("stochastic policy: actions sampled, not its mean\n");
-  if (tasks == "train") std::printf("on the training tasks\n");
+  // The seeds in the output: a reported number names the episodes it was measured on.
+  if (tasks == "train") {
+    std::printf("on the training tasks, episode seeds (%llu + e) + 2^63, e = 0..%d: no test "
+                "episode's\n",
+                static_cast<unsigned long long>(seed), episodes - 1);
+  } else {
+    std::printf("on the test tasks, episode seeds %llu + e, e = 0..%d\n",
+                static_cast<unsigned long long>(seed), episodes - 1);
+  }
   const bool velocity = config.env.tasks.includes(cemrl::TaskFamily::GoalVelocity);
   double reference = std::nan("");
   for (const Variant& v : variants(ablation, config, noise_std)) {
@@ -170,8 +183,14 @@ int run(int argc, char** argv) {
       }
     }
   }
-  if (config.train.context_mode == cemrl::ContextMode::Pearl) {
+  if (config.train.context_mode == cemrl::ContextMode::Pearl && tasks == "train") {
+    // The few-shot protocol runs on the test tasks with test seeds: in a selection run
+    // it would put test episodes into the choice.
+    std::printf("few-shot (PEARL protocol): test tasks only, not run with --tasks train\n");
+  } else if (config.train.context_mode == cemrl::ContextMode::Pearl) {
     const int n = few_shot_episodes > 0 ? few_shot_episodes : config.eval.few_shot_episodes;
+    // Its episodes are seed ... seed + episodes * n - 1, all test episodes.
+    cemrl::checkEpisodeSeeds(seed, static_cast<long long>(episodes) * n);
     cemrl::FewShotEvaluator few_shot(config, *model);
     const cemrl::FewShotStats s = few_shot.run(episodes, n, seed);
     std::printf(

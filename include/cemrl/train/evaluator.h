@@ -52,12 +52,32 @@ struct EvalTick {
   const Transition* transition = nullptr;
   const Belief* belief = nullptr;  // the belief the action was chosen on
   const Eigen::VectorXf* policy_z = nullptr;  // the z the policy saw: belief z, ablated
+  uint64_t episode_seed = 0;  // the seed the episode was reset with (episodeSeed)
 };
 
 // First episode seed of cemrl_eval's default evaluation and of the trainer's per-epoch one
 // with task switches: numbers from either, and from tests that use it, are the same
 // episodes.
 inline constexpr uint64_t kDefaultEvalSeed = 1000000;
+
+// The evaluation protocol's episode seeds (docs/results.md, "Protocol"). Test episodes
+// are seeded seed, seed + 1, ...: every reported number (kDefaultEvalSeed + e) stays the
+// episodes it was. Episodes on the training tasks (model selection, cemrl_eval --tasks
+// train) are seeded the same way with bit 63 set. For goal-direction and mixed task sets
+// the two splits hold the same tasks, so the seed is all that tells a selection episode
+// from a test one; with the split in bit 63 and every run's seeds kept below 2^63 (see
+// checkEpisodeSeeds), no selection episode can be a test episode for any seed argument.
+inline constexpr uint64_t kSelectionSeedBit = uint64_t{1} << 63;
+// The largest number of consecutive seeds a run may use from `seed` without reaching
+// 2^63 (0 when seed itself is too large).
+uint64_t episodeSeedsAvailable(uint64_t seed);
+// Throws std::invalid_argument, naming seed, count and the largest allowed seed, unless
+// the `episodes` seeds seed ... seed + episodes - 1 all lie below 2^63.
+void checkEpisodeSeeds(uint64_t seed, long long episodes);
+// The reset seed of episode `episode` (0-based) of a run from `seed` on `split`'s tasks:
+// seed + episode for Test, that with kSelectionSeedBit for Train. Throws
+// std::invalid_argument where checkEpisodeSeeds(seed, episode + 1) does.
+uint64_t episodeSeed(TaskSplit split, uint64_t seed, int episode);
 
 // Evaluates a model zero-shot: deterministic policy (unless setStochastic), empty context
 // at episode start, the belief inferred at every tick from the last T transitions, on the
@@ -78,8 +98,10 @@ class Evaluator {
   void setTaskSplit(TaskSplit split) { split_ = split; }
 
   // `switching`: the task changes inside the episode (config.eval.switching), else
-  // never. Seeds are seed, seed + 1, ... per episode; the ablation's noise restarts per
-  // episode from its own seed and the episode's.
+  // never. Episode e resets with episodeSeed(split, seed, e) (seed + e on the test
+  // tasks); the ablation's noise and the stochastic policy's samples restart per episode
+  // from that seed. Throws std::invalid_argument before any episode when the seeds would
+  // reach 2^63 (checkEpisodeSeeds).
   EvalStats run(int episodes, bool switching, uint64_t seed,
                 const std::function<void(const EvalTick&)>& on_tick = nullptr);
   // The same with the changes made by `trigger`: config.env.trigger evaluates as the

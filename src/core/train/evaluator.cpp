@@ -7,8 +7,51 @@
 #include <map>
 #include <numeric>
 #include <set>
+#include <stdexcept>
+#include <string>
 
 namespace cemrl {
+
+namespace {
+// std::seed_seq keeps 32 bits of each value: {tag, episode_seed} alone would give a
+// selection episode (bit 63 set) the ablation noise and policy samples of the test
+// episode with the same low bits. The high word joins only where it is not zero, so
+// every seed below 2^32 (all reported numbers) keeps the sequence it always had.
+std::seed_seq seedSequence(uint64_t tag, uint64_t episode_seed) {
+  const uint64_t high = episode_seed >> 32;
+  if (high == 0) return std::seed_seq{tag, episode_seed};
+  return std::seed_seq{tag, episode_seed, high};
+}
+}  // namespace
+
+uint64_t episodeSeedsAvailable(uint64_t seed) {
+  return seed < kSelectionSeedBit ? kSelectionSeedBit - seed : 0;
+}
+
+void checkEpisodeSeeds(uint64_t seed, long long episodes) {
+  if (episodes < 0) {
+    throw std::invalid_argument("episode count " + std::to_string(episodes) + " is negative");
+  }
+  if (static_cast<unsigned long long>(episodes) <= episodeSeedsAvailable(seed)) return;
+  // Seeds from 2^63 up belong to the training tasks' episodes: a test run reaching them
+  // could repeat a selection episode, a selection run there would wrap onto test seeds.
+  // episodes >= 1 here (0 always fits), so the largest seed is at most 2^63 - 1.
+  const std::string largest =
+      std::to_string(kSelectionSeedBit - static_cast<unsigned long long>(episodes));
+  throw std::invalid_argument(
+      "seed " + std::to_string(seed) + " with " + std::to_string(episodes) +
+      " episodes would use episode seeds from 2^63 = " + std::to_string(kSelectionSeedBit) +
+      " up, which are kept apart for model selection on the training tasks (so that no "
+      "selection episode is a test episode); the largest seed for " +
+      std::to_string(episodes) + " episodes is " + largest);
+}
+
+uint64_t episodeSeed(TaskSplit split, uint64_t seed, int episode) {
+  if (episode < 0) throw std::invalid_argument("episode " + std::to_string(episode) + " is negative");
+  checkEpisodeSeeds(seed, static_cast<long long>(episode) + 1);
+  const uint64_t s = seed + static_cast<uint64_t>(episode);
+  return split == TaskSplit::Train ? (s | kSelectionSeedBit) : s;
+}
 
 Evaluator::Evaluator(const CemrlConfig& config, CemrlModel& model)
     : config_(config), model_(model), ablation_(config.ablation) {}
@@ -25,6 +68,7 @@ EvalStats Evaluator::run(int episodes, bool switching, uint64_t seed,
 
 EvalStats Evaluator::run(int episodes, const TriggerConfig& trigger, uint64_t seed,
                          const std::function<void(const EvalTick&)>& on_tick) {
+  checkEpisodeSeeds(seed, episodes);
   EnvConfig ec = config_.env;
   if (config_.eval.episode_length > 0) ec.episode_length = config_.eval.episode_length;
   ec.trigger = trigger;
@@ -56,16 +100,18 @@ EvalStats Evaluator::run(int episodes, const TriggerConfig& trigger, uint64_t se
   long error_count = 0, within_count = 0;
   int settled = 0;
   for (int e = 0; e < episodes; ++e) {
-    const Transition* t = &env.reset(seed + e);
+    // On the test tasks seed + e, as every reported number was measured.
+    const uint64_t episode_seed = episodeSeed(split_, seed, e);
+    const Transition* t = &env.reset(episode_seed);
     inference.reset();
     if (ablation_.active()) {
-      std::seed_seq seq{ablation_.config().seed, seed + e};
+      std::seed_seq seq = seedSequence(ablation_.config().seed, episode_seed);
       std::mt19937_64 mixer(seq);
       ablation_.seed(mixer());
     }
     if (stochastic_) {
-      // Its own stream, apart from the env's (seed + e) and the ablation's.
-      std::seed_seq seq{uint64_t{0x5ac}, seed + e};
+      // Its own stream, apart from the env's (episode_seed) and the ablation's.
+      std::seed_seq seq = seedSequence(0x5ac, episode_seed);
       action_rng.seed(seq);
     }
     double episode_return = 0;
@@ -86,7 +132,7 @@ EvalStats Evaluator::run(int episodes, const TriggerConfig& trigger, uint64_t se
       obs_z.bottomRows(D) = policy_z;
       action = model_.sac().act(obs_z, !stochastic_, action_rng).cast<double>();
       t = &env.step(action);
-      if (on_tick) on_tick(EvalTick{e, t, &belief, &policy_z});
+      if (on_tick) on_tick(EvalTick{e, t, &belief, &policy_z, episode_seed});
       episode_return += t->reward;
       for (BaseTaskStats& b : stats.base_tasks) {
         if (b.family != t->task.family) continue;

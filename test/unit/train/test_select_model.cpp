@@ -1,5 +1,6 @@
 // scripts/select_model.sh on a real run: it evaluates every kept model in epoch order
-// with the built cemrl_eval, writes its table and names the best line's file (the best
+// with the built cemrl_eval, on the training tasks with seeds no test episode uses
+// (refusing an evaluator that does not state them), writes its table and names the best line's file (the best
 // mean among the models that hold their goals on CEMRL_MIN_HELD percent of the ticks and
 // whose direction classes did not merge, else the best mean of all with a warning), the same table with models evaluated side
 // by side; without kept models or with a bad setting it stops with a message.
@@ -75,7 +76,7 @@ TEST(SelectModel, RanksEveryKeptModelInEpochOrderAndNamesTheBest) {
   ASSERT_TRUE(table) << out;
   std::string line;
   std::getline(table, line);
-  EXPECT_EQ(line.rfind("# cemrl_eval --tasks train --episodes 2", 0), 0u) << line;
+  EXPECT_EQ(line.rfind("# cemrl_eval --tasks train --episodes 2 (episode seeds (1000000 + e) + 2^63", 0), 0u) << line;
   EXPECT_NE(line.find("mean held% classes file"), std::string::npos) << line;
   std::vector<Row> rows;
   while (std::getline(table, line)) {
@@ -126,6 +127,7 @@ declare -A row=([model_1.ckpt]="1 -90 -110 95.0 none" [model_2.ckpt]="2 -110 -13
                 [model_8.ckpt]="8 2000 1000 none separated")
 read -r epoch fixed switching held classes <<<"${row[$(basename "$2")]}"
 echo "checkpoint $2 (version 9, $((epoch * 1000)) env steps, epoch $epoch)"
+[ -n "$FAKE_EVAL_OLD" ] || echo "on the training tasks, episode seeds (1000000 + e) + 2^63, e = 0..1: no test episode's"
 return=$switching
 [[ " $* " == *" --no-switch "* ]] && return=$fixed
 echo "as configured (none)         mean return $return"
@@ -222,6 +224,21 @@ TEST(SelectModel, PassesOverDirectionModelsWhoseClassesMerged) {
       << out;
   EXPECT_NE(out.find("best: " + model + "6.ckpt (classes merged, written to"), std::string::npos)
       << out;
+}
+
+// An evaluator that does not state selection seeds apart from the test episodes' (an
+// older cemrl_eval, which seeded --tasks train like the test episodes) would pick the
+// direction models on test episodes: refused, and no table written.
+TEST(SelectModel, RefusesAnEvaluatorWithoutSelectionSeeds) {
+  const std::string dir = fakeRun("cemrl_select_model_old_eval", 1, 2);
+  int status = 0;
+  const std::string out =
+      selectModel(dir, status, 1, "FAKE_EVAL_OLD=1", dir + "/fake_eval.sh");
+  EXPECT_NE(status, 0) << out;
+  EXPECT_NE(out.find("does not report selection seeds apart from the test episodes'"),
+            std::string::npos)
+      << out;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/models/selection.txt")) << out;
 }
 
 TEST(SelectModel, WithoutKeptModelsStopsWithAMessage) {
