@@ -8,11 +8,17 @@
 # MORE_EPISODES (environment, default 100): a second evaluation on that many test episodes,
 #           the first EPISODES of them the same, without traces: a return with less spread
 # Writes into OUT_DIR: eval_{switch,fixed,env}.txt/.csv (cemrl_eval: eval.switching, no
-# change, the env's own trigger), eval_{switch,fixed}_more.txt (MORE_EPISODES),
+# change, the env's own trigger), eval_{switch,fixed,env}_more.txt (MORE_EPISODES),
 # learning_curve.png, {switch,fixed,env}_encoding.png + .txt (z against the true goal,
 # Spearman rho), and, from a bag recorded through the ROS graph in real time
-# (GRAPH_SECONDS, default 45 s; task switches by GRAPH_TRIGGER, default time), graph.bag,
-# graph_velocity.png and graph_belief.png.
+# (GRAPH_SECONDS, default 45 s, 0 skips it and leaves any earlier graph files; task
+# switches by GRAPH_TRIGGER, default time), graph.bag, graph_velocity.png and
+# graph_belief.png.
+# Protocol (docs/results.md): every evaluation here is on the test tasks with episode
+# seeds 1000000 + e, e = 0, 1, ... (cemrl_eval's default, kDefaultEvalSeed), the same
+# episodes in every run of this script and in every table; model selection
+# (select_model.sh) runs on the training tasks with seeds that have bit 63 set, which no
+# test episode uses. scripts/results_all.sh runs this for every shipped model.
 set -euo pipefail
 export PATH=/usr/bin:/bin:/usr/sbin:/sbin:${PATH}
 export ROS_HOSTNAME=${ROS_HOSTNAME:-localhost}
@@ -27,26 +33,33 @@ episodes=${4:-10}
 # the config's own, e.g. the landmarks of cheetah-continual-dir).
 graph_trigger=${GRAPH_TRIGGER-time}
 graph_seconds=${GRAPH_SECONDS:-45}
-[[ "$graph_seconds" =~ ^[1-9][0-9]*$ ]] || { echo "GRAPH_SECONDS must be a whole number of seconds, got '$graph_seconds'" >&2; exit 1; }
+[[ "$graph_seconds" =~ ^[0-9]+$ ]] || { echo "GRAPH_SECONDS must be a whole number of seconds (0: no graph run), got '$graph_seconds'" >&2; exit 1; }
+more_episodes=${MORE_EPISODES:-100}
+[[ "$more_episodes" =~ ^[1-9][0-9]*$ ]] || { echo "MORE_EPISODES must be a positive integer, got '$more_episodes'" >&2; exit 1; }
+[[ "$episodes" =~ ^[1-9][0-9]*$ ]] || { echo "EPISODES must be a positive integer, got '$episodes'" >&2; exit 1; }
+# The protocol's test episodes: stated here rather than left to cemrl_eval's default, so
+# that a change of that default cannot move the reported numbers unnoticed.
+seed=1000000
 mkdir -p "$out"
 out=$(realpath "$out")
 bin=$ws/devel/lib/cemrl_ros
 [ -x "$bin/cemrl_eval" ] || { echo "no $bin/cemrl_eval: run scripts/cemrl.sh build first" >&2; exit 1; }
 [ -f "$run/model.ckpt" ] || { echo "no $run/model.ckpt" >&2; exit 1; }
 
-"$bin/cemrl_eval" --checkpoint "$run/model.ckpt" --episodes "$episodes" \
+"$bin/cemrl_eval" --checkpoint "$run/model.ckpt" --episodes "$episodes" --seed "$seed" \
   --trace "$out/eval_switch.csv" | tee "$out/eval_switch.txt"
-"$bin/cemrl_eval" --checkpoint "$run/model.ckpt" --episodes "$episodes" --no-switch \
+"$bin/cemrl_eval" --checkpoint "$run/model.ckpt" --episodes "$episodes" --seed "$seed" --no-switch \
   --trace "$out/eval_fixed.csv" | tee "$out/eval_fixed.txt"
 # As trained: the env's own trigger (landmarks), which for cheetah-continual-dir is what
 # the run is about.
-"$bin/cemrl_eval" --checkpoint "$run/model.ckpt" --episodes "$episodes" --env-trigger \
+"$bin/cemrl_eval" --checkpoint "$run/model.ckpt" --episodes "$episodes" --seed "$seed" --env-trigger \
   --trace "$out/eval_env.csv" | tee "$out/eval_env.txt"
-more_episodes=${MORE_EPISODES:-100}
-"$bin/cemrl_eval" --checkpoint "$run/model.ckpt" --episodes "$more_episodes" \
+"$bin/cemrl_eval" --checkpoint "$run/model.ckpt" --episodes "$more_episodes" --seed "$seed" \
   | tee "$out/eval_switch_more.txt"
-"$bin/cemrl_eval" --checkpoint "$run/model.ckpt" --episodes "$more_episodes" --no-switch \
+"$bin/cemrl_eval" --checkpoint "$run/model.ckpt" --episodes "$more_episodes" --seed "$seed" --no-switch \
   | tee "$out/eval_fixed_more.txt"
+"$bin/cemrl_eval" --checkpoint "$run/model.ckpt" --episodes "$more_episodes" --seed "$seed" --env-trigger \
+  | tee "$out/eval_env_more.txt"
 for kind in switch fixed env; do
   # cheetah-continual-dir's fixed episodes all run forward: nothing to rank z against.
   if [ "$(tail -n +2 "$out/eval_$kind.csv" | cut -d, -f4 | sort -u | wc -l)" -lt 2 ]; then
@@ -64,6 +77,10 @@ if [ -f "$run/progress.csv" ]; then
 fi
 
 # The same model through the node graph, as the demo runs it.
+if [ "$graph_seconds" = 0 ]; then
+  echo "GRAPH_SECONDS=0: no ROS-graph run; graph.* in $out, if any, are from an earlier run"
+  exit 0
+fi
 set +u
 # shellcheck disable=SC1091
 source "$ws/devel/setup.bash"
