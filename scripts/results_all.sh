@@ -9,7 +9,9 @@
 # episodes and with the env's own trigger: eval_{fixed,switch,env}_more.txt; every test
 # episode seeded 1000000 + e), and released.txt, the released CEMRL figures that the
 # tables compare with (median of 3 seeds, from plot_training.py's REFERENCE, which quotes
-# cemrl.md section 8), for the models that have one. Models run one after the other, each
+# cemrl.md section 8), and seed_curves.txt (scripts/seed_curves.py: the median per-epoch
+# curve over the config's training seeds, from the runs pages' progress.csv files), for
+# the models that have them. Models run one after the other, each
 # evaluation on one core. GRAPH_SECONDS (default 45; 0 skips) is passed on: the ROS-graph
 # bag and its plots.
 # scripts/check_results_numbers.py then checks the README's top table against these files.
@@ -31,6 +33,18 @@ reference_of() {
     cheetah_stationary_vel) echo cheetah-stationary-vel ;;
     cheetah_non_stationary_dir) echo cheetah-non-stationary-dir ;;
     cheetah_stationary_dir) echo cheetah-stationary-dir ;;
+    *) echo "" ;;
+  esac
+}
+# Per model: the progress.csv files of its config's training seeds, where a runs page
+# has them (seed_curves.txt: the median per-epoch curve against the released figures);
+# the shipped model's run is one of them.
+seed_runs_of() {
+  local r=$repo/docs/runs
+  case $1 in
+    cheetah_non_stationary_vel) echo "$r"/cheetah_non_stationary_vel_q_lr_schedule_269k/progress_control_seed{0,1,2,3,4}.csv ;;
+    cheetah_stationary_vel) echo "$r"/cheetah_stationary_vel_critic_lr_502k/progress_q_lr_schedule_seed{0,1,2}.csv ;;
+    cheetah_non_stationary_dir) echo "$r"/cheetah_non_stationary_dir_q_lr_schedule_211k/progress_seed{0,1,2,3,4}.csv ;;
     *) echo "" ;;
   esac
 }
@@ -79,6 +93,13 @@ for steps, ret in plot_training.REFERENCE[name]:
 EOF
   else
     rm -f "$out/released.txt"
+  fi
+  read -r -a seed_runs <<<"$(seed_runs_of "$m")"
+  if [ -n "$reference" ] && [ ${#seed_runs[@]} -gt 0 ]; then
+    python3 "$repo/scripts/seed_curves.py" --reference "$reference" "${seed_runs[@]}" \
+      | tee "$out/seed_curves.txt"
+  else
+    rm -f "$out/seed_curves.txt"
   fi
 done
 echo "=== done: ${models[*]}"
