@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # libFuzzer targets for every reader of outside data (test/fuzz/fuzz_*.cpp), built with
-# clang++ -fsanitize=fuzzer,address,undefined straight from the sources (no catkin).
+# clang++-14 -fsanitize=fuzzer,address,undefined straight from the sources (no catkin).
 #
 #   scripts/fuzz.sh           build, replay test/fuzz/regressions/<target>/*, then fuzz
 #                             each target for FUZZ_SECONDS on a copy of its corpus
@@ -15,7 +15,8 @@
 # Environment: FUZZ_SECONDS (per target, default 20; 0: replay only), FUZZ_PARALLEL
 # (targets fuzzed at once, default nproc), CEMRL_JOBS (compile jobs, default nproc),
 # CEMRL_FUZZ_DIR (build and work folder, default $CEMRL_WS/fuzz), FUZZ_RSS_MB (memory
-# limit per target, default 2048).
+# limit per target, default 2048), CXX_FUZZ (the compiler, default clang++-14: the one
+# clang-14 of scripts/debian_packages.txt installs; unversioned clang++ is package clang).
 set -euo pipefail
 
 export PATH=/usr/bin:/bin:/usr/sbin:/sbin:${PATH}
@@ -27,7 +28,7 @@ seconds=${FUZZ_SECONDS:-20}
 parallel=${FUZZ_PARALLEL:-$(nproc)}
 rss_mb=${FUZZ_RSS_MB:-2048}
 fuzzdir=$repo/test/fuzz
-cxx=${CXX_FUZZ:-clang++}
+cxx=${CXX_FUZZ:-clang++-14}
 
 log() { printf '[fuzz] %s\n' "$*" >&2; }
 
@@ -52,7 +53,8 @@ support() {
 }
 
 check_tools() {
-  command -v "$cxx" >/dev/null || { log "no $cxx: install clang-14"; exit 1; }
+  command -v "$cxx" >/dev/null ||
+    { log "no $cxx: install clang-14 (or set CXX_FUZZ to a clang++ with libFuzzer)"; exit 1; }
   local rt
   rt="$("$cxx" -print-resource-dir)/lib/linux/libclang_rt.fuzzer-x86_64.a"
   [ -f "$rt" ] || { log "no libFuzzer runtime ($rt): install libclang-rt-14-dev"; exit 1; }
@@ -207,7 +209,7 @@ case "${1:-}" in
     log "writing generated seeds into $fuzzdir/corpus"
     (mkdir -p "$out/scratch" && cd "$out/scratch" && "$out/make_seeds" "$fuzzdir/corpus" "$repo")
     ;;
-  help|-h|--help) sed -n '2,18p' "$0" ;;
+  help|-h|--help) sed -n '2,19p' "$0" ;;
   *)
     targets=("$@")
     [ ${#targets[@]} -gt 0 ] || mapfile -t targets < <(targets_all)
