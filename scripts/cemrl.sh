@@ -99,6 +99,11 @@ case "$cmd" in
   build) install_packages; build ;;
   test)
     install_packages
+    # Every program and Python module the scripts, launch files and tests use must come
+    # from the package list (or a minbase root), not from what this machine happens to
+    # have: a second machine would lack it (issue 48).
+    log "package list covers every command and import (scripts/check_packages.py)"
+    /usr/bin/python3 "$repo/scripts/check_packages.py" "$repo"
     # The docs' relative links and anchors (a second, cheap check of the README's truth).
     log "documentation links (scripts/check_docs.py)"
     /usr/bin/python3 "$repo/scripts/check_docs.py" "$repo"
