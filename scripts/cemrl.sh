@@ -5,6 +5,8 @@
 #                           the sanitizer build (non-zero on failure; CEMRL_SANITIZE=0
 #                           skips the sanitizer build, about 15 min on 2 cores)
 #   scripts/cemrl.sh build  install packages and build only
+#   scripts/cemrl.sh packages  install packages and check that they cover every command
+#                           and Python module used (scripts/check_packages.py)
 #   scripts/cemrl.sh bench [CKPT]  build, run the benchmarks in bench/ (environment step,
 #                           matrix products, the full graph on the shipped weights or on CKPT)
 # The catkin workspace lives in $CEMRL_WS (default: .ws/ in the clone, ignored by git),
@@ -97,6 +99,9 @@ run_tests() {
 cmd=${1:-help}
 case "$cmd" in
   build) install_packages; build ;;
+  packages)
+    install_packages
+    /usr/bin/python3 "$repo/scripts/check_packages.py" "$repo" ;;
   test)
     install_packages
     # Every program and Python module the scripts, launch files and tests use must come
@@ -138,5 +143,5 @@ case "$cmd" in
     ckpt=$(realpath "${2:-$repo/weights/cheetah_non_stationary_vel/model.ckpt}")
     roslaunch "$repo/bench/graph_bench.launch" checkpoint:="$ckpt" count:=20000
     roslaunch "$repo/bench/graph_bench.launch" checkpoint:="$ckpt" count:=20000 nodelets:=true ;;
-  *) sed -n '2,11p' "$0"; [ "$cmd" = help ] || exit 2 ;;
+  *) sed -n '2,13p' "$0"; [ "$cmd" = help ] || exit 2 ;;
 esac
