@@ -446,6 +446,17 @@ def commands_in(tokens, functions, values):
             if name in BUILTINS or name in functions or name in KEYWORDS:
                 continue
             found.append((t.line, name, "run"))
+            # apt-get install NAME...: packages the script installs for itself.
+            if name in ("apt-get", "apt"):
+                words = []
+                for u in tokens[k + 1:]:
+                    if not isinstance(u, Word):
+                        break
+                    words.append(unquote(u.text))
+                if "install" in words:
+                    for pkg in words[words.index("install") + 1:]:
+                        if re.fullmatch(r"[a-z0-9][a-z0-9+.-]+", pkg):
+                            found.append((t.line, pkg, "installs"))
             # python3 -c 'import x': the modules of the inline program.
             if re.fullmatch(r"(/usr/bin/)?python3[.0-9]*", name) and k + 2 < len(tokens) and \
                     tokens[k + 1].text == "-c" and isinstance(tokens[k + 2], Word):
@@ -795,7 +806,15 @@ def main():
     if not bench_installed:
         uses = [u for u in uses if u[4] != "bench"]
     modules = [(f, ln, m, key) for f, ln, m, kind, key in uses if kind == "module"]
-    uses = [u for u in uses if u[3] != "module"]
+    # A script that installs a tool itself (minimal_root.sh: debootstrap, on the host that
+    # makes the root) may use it: those packages count for that script.
+    self_installed = {}
+    for f, ln, name, kind, key in uses:
+        if kind == "installs":
+            self_installed.setdefault(f, set()).add(name)
+    uses = [u for u in uses if u[3] not in ("module", "installs")]
+    for f in self_installed:
+        self_installed[f] |= closure(self_installed[f], pkgs, providers, base)
 
     # Resolve every name to a path on this machine.
     resolved = {}  # (name) -> path or None
@@ -830,6 +849,9 @@ def main():
         if path == "repo":
             continue
         checked += 1
+        own_install = self_installed.get(f, set())
+        if path is None and name in own_install:
+            continue  # the script installs the package of that name before it runs it
         if path is None:
             why = ("%s: %s is not installed on this machine, so no package of the list "
                    "provides it: add the Debian package that does to %s" %
@@ -837,7 +859,7 @@ def main():
             ok = False
         else:
             pk = owner_of(path)
-            ok = any(p in allowed[key] for p in pk)
+            ok = any(p in allowed[key] or p in own_install for p in pk)
             if not pk:
                 why = ("%s: %s (%s) belongs to no Debian package (installed by hand?): "
                        "use a packaged program" % (where, label, path))
