@@ -80,16 +80,17 @@ run_tests() {
   grep -E '^\[ *(RUN|OK|FAILED|PASSED) *\]|^\[ROSTEST\]|^\[ROSUNIT\]|FAILURE|Error' "$ws/test.log" | tail -n 400 || true
   local summary
   summary=$(catkin_test_results --verbose "$ws/build/test_results" 2>&1) || rc=1
-  printf '%s\n' "$summary" | tail -n 80
-  local line tests errors failures
-  line=$(grep -E '^Summary:' <<<"$summary" || true)
-  tests=$(sed -E 's/.* ([0-9]+) tests.*/\1/' <<<"$line")
-  errors=$(sed -E 's/.* ([0-9]+) errors.*/\1/' <<<"$line")
-  failures=$(sed -E 's/.* ([0-9]+) failures.*/\1/' <<<"$line")
-  if [ -z "$line" ] || [ "${tests:-0}" -eq 0 ]; then
+  # Its per-file lines, not its Summary: that one counts each gtest case twice and
+  # counts skipped cases in its total.
+  printf '%s\n' "$summary" | grep -v '^Summary:' | tail -n 80
+  # "tests: N passed, M failed, K skipped", counted per test case from the XML files;
+  # skipped (DISABLED_, GTEST_SKIP) never count as passed.
+  local counted=0
+  /usr/bin/python3 "$repo/scripts/test_summary.py" "$ws/build/test_results" || counted=$?
+  if [ -z "$(find "$ws/build/test_results" -name '*.xml' 2>/dev/null)" ]; then
     log "no test results found"; tail -n 80 "$ws/test.log"; exit 1
   fi
-  echo "tests: $((tests - errors - failures)) passed, $((errors + failures)) failed"
+  [ "$counted" -eq 0 ] || rc=1
   if [ "$rc" -ne 0 ]; then
     log "tests failed; full log: $ws/test.log"
     exit 1

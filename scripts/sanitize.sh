@@ -160,19 +160,18 @@ run_tests() {
     true
   grep -E '^\[ *(FAILED|PASSED) *\]|^\[ROSTEST\]|FAILURE|ERROR: ' "$ws/test.log" | tail -n 200 || true
 
-  local rc=0 summary line tests errors failures skipped
+  local rc=0 summary counts
   # catkin_make run_tests exits 0 even when tests fail: the verdict is
   # catkin_test_results' (non-zero on any failure or missing result).
   summary=$(catkin_test_results --verbose "$ws/build/test_results" 2>&1) || rc=1
-  printf '%s\n' "$summary" | tail -n 40
-  line=$(grep -E '^Summary:' <<<"$summary" || true)
-  tests=$(sed -E 's/.* ([0-9]+) tests.*/\1/' <<<"$line")
-  errors=$(sed -E 's/.* ([0-9]+) errors.*/\1/' <<<"$line")
-  failures=$(sed -E 's/.* ([0-9]+) failures.*/\1/' <<<"$line")
-  skipped=$(sed -nE 's/.* ([0-9]+) skipped.*/\1/p' <<<"$line")
-  if [ -z "$line" ] || [ "${tests:-0}" -eq 0 ]; then
+  # Its per-file lines; the counts per test case from the XML (its Summary counts each
+  # gtest case twice), skipped never as passed.
+  printf '%s\n' "$summary" | grep -v '^Summary:' | tail -n 40
+  if [ -z "$(find "$ws/build/test_results" -name '*.xml' 2>/dev/null)" ]; then
     log "no test results found"; tail -n 80 "$ws/test.log"; exit 1
   fi
+  counts=$(/usr/bin/python3 "$repo/scripts/test_summary.py" "$ws/build/test_results") || rc=1
+  printf '%s\n' "$counts" | tail -n +2
 
   local reports
   reports=$(find "$logs" -type f | sort)
@@ -183,9 +182,7 @@ run_tests() {
     done
     rc=1
   fi
-  echo "tests: $((tests - errors - failures - ${skipped:-0})) passed, $((errors + failures))" \
-       "failed, ${skipped:-0} skipped (disabled);" \
-       "sanitizer reports: $(printf '%s' "$reports" | grep -c . || true)"
+  echo "$(head -n 1 <<<"$counts"); sanitizer reports: $(printf '%s' "$reports" | grep -c . || true)"
   if [ "$rc" -ne 0 ]; then
     log "FAILED; logs: $ws/test.log, reports: $logs"
     exit 1
