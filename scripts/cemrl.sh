@@ -110,6 +110,10 @@ case "$cmd" in
     # have: a second machine would lack it (issue 48).
     log "package list covers every command and import (scripts/check_packages.py)"
     /usr/bin/python3 "$repo/scripts/check_packages.py" "$repo"
+    # No core layer includes a layer above it, nor ROS (issue 45; the order and the
+    # known exceptions: scripts/check_layers.py, scripts/layer_exceptions.txt).
+    log "layering of the core (scripts/check_layers.py)"
+    /usr/bin/python3 "$repo/scripts/check_layers.py" "$repo"
     # The docs' relative links and anchors (a second, cheap check of the README's truth).
     log "documentation links (scripts/check_docs.py)"
     /usr/bin/python3 "$repo/scripts/check_docs.py" "$repo"
