@@ -8,7 +8,8 @@
 #   scripts/minimal_root.sh [test]    scripts/cemrl.sh test (about 25 min on 2 cores)
 #   scripts/minimal_root.sh demo      scripts/cemrl.sh build, then scripts/cemrl.sh demo
 #                                     for DEMO_SECONDS (60); passes when the demo was still
-#                                     running then and printed at least 3 status lines
+#                                     running then, printed at least 3 status lines and
+#                                     no node died
 #   scripts/minimal_root.sh --until packages
 #                                     scripts/cemrl.sh packages only: the package install
 #                                     and scripts/check_packages.py (a few minutes)
@@ -207,14 +208,18 @@ else
   if [ "$rc" -eq 0 ]; then
     out=$root/root/demo.log
     in_root "timeout -s INT -k 20 $demo_seconds scripts/cemrl.sh demo" >"$out" 2>&1 || rc=$?
+    # The sim's status lines ("episode 1 step  402 | goal velocity ..."), and no node
+    # that died on the way.
     lines=$(grep -cE 'episode [0-9]+ step +[0-9]+ \| ' "$out" || true)
+    died=$(grep -E 'process has died|\[FATAL\]' "$out" | head -n 3 || true)
     tail -n 5 "$out"
     # 124: still running when the time was up, as a demo should be.
-    if [ "$rc" -eq 124 ] && [ "$lines" -ge 3 ]; then
+    if [ "$rc" -eq 124 ] && [ "$lines" -ge 3 ] && [ -z "$died" ]; then
       rc=0
     else
       tail -n 40 "$out"
-      log "the demo ended by itself (rc $rc) or printed $lines status lines (3 needed)"
+      log "the demo ended by itself (rc $rc), printed $lines status lines (3 needed)" \
+          "or lost a node: ${died:-none died}"
       case $rc in 0|124) rc=1 ;; esac
     fi
     verdict=" ($lines status lines in $demo_seconds s)"
