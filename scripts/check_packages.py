@@ -1,9 +1,10 @@
 #!/usr/bin/python3
 """Checks that scripts/debian_packages.txt installs everything the package calls.
 
-Every executable that scripts/*.sh, .ci/run, the launch files (launch/, bench/), the
-rostests (test/ros/*.test: rostest and their nodes of other packages), the C++ tests
-(their popen/system/exec calls) and scripts/*.py (subprocess calls) start, and every
+Every executable that scripts/*.sh, .ci/run, CMakeLists.txt (COMMAND, find_program),
+the launch files (launch/, bench/), the rostests (test/ros/*.test: rostest and their
+nodes of other packages), the C++ tests (their popen/system/exec calls) and
+scripts/*.py (subprocess calls) start, and every
 Python module that scripts/*.py and `python3 -c` lines import, is resolved on this
 machine to the Debian package that owns it (dpkg-query -S on the resolved path; modules
 through /usr/bin/python3's finders, nothing imported). The check fails, naming that
@@ -532,6 +533,20 @@ def cxx_commands(path):
 # ---------------------------------------------------------------------------------------
 # Launch and test files: the nodes of other packages, and the tool that runs the file.
 
+def cmake_commands(path):
+    """Programs a CMakeLists.txt runs at configure or build time: COMMAND words of
+    execute_process/add_custom_command/add_custom_target and find_program names
+    (CMake's own ${CMAKE_COMMAND} and other variables are skipped)."""
+    text = re.sub(r"#[^\n]*", "", open(path, encoding="utf-8").read())
+    found = []
+    for m in re.finditer(r"\bCOMMAND\s+([^\s)]+)", text):
+        if not m.group(1).startswith(("$", '"$')):
+            found.append((text.count("\n", 0, m.start()) + 1, m.group(1).strip('"'), "run"))
+    for m in re.finditer(r"\bfind_program\s*\(\s*\w+\s+(?:NAMES\s+)?([^\s)]+)", text, re.I):
+        found.append((text.count("\n", 0, m.start()) + 1, m.group(1).strip('"'), "run"))
+    return found
+
+
 def launch_commands(path):
     found = [(1, "rostest" if path.endswith(".test") else "roslaunch", "run")]
     text = open(path, encoding="utf-8").read()
@@ -797,6 +812,8 @@ def main():
     for f in sorted(glob.glob("launch/*.launch") + glob.glob("bench/*.launch") +
                     glob.glob("test/ros/*.test")):
         uses += [(f, ln, name, kind, "main") for ln, name, kind in launch_commands(f)]
+    uses += [("CMakeLists.txt", ln, name, kind, "main")
+             for ln, name, kind in cmake_commands("CMakeLists.txt")]
     for f in sorted(glob.glob("test/**/*.cpp", recursive=True) +
                     glob.glob("test/**/*.h", recursive=True)):
         uses += [(f, ln, name, kind, "main") for ln, name, kind in cxx_commands(f)]
