@@ -26,7 +26,7 @@ export PATH=/usr/bin:/bin:/usr/sbin:/sbin:${PATH}
 
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 repo=$here
-mode=test
+mode="test"
 until=""
 keep=0
 demo_seconds=${DEMO_SECONDS:-60}
@@ -58,8 +58,9 @@ fi
 # --- apt sources of this machine: one-line .list entries and deb822 .sources files,
 # the enabled ones only (sources.list.d/*.list and *.sources; other names apt ignores).
 # Prints "URI SUITE COMPONENTS SIGNED_BY" for each Debian bookworm* entry of type deb.
+# shellcheck disable=SC2120  # the argument is for trying the parser by hand
 host_sources() {
-  local etc_apt=${1:-/etc/apt}
+  local etc_apt=${1:-/etc/apt}  # another folder only to try the parsing on samples
   local f
   for f in "$etc_apt"/sources.list "$etc_apt"/sources.list.d/*.list; do
     [ -f "$f" ] || continue
