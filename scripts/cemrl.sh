@@ -5,6 +5,8 @@
 #                           the sanitizer build (non-zero on failure; CEMRL_SANITIZE=0
 #                           skips the sanitizer build, about 15 min on 2 cores)
 #   scripts/cemrl.sh build  install packages and build only
+#   scripts/cemrl.sh packages  install packages and check that they cover every command
+#                           and Python module used (scripts/check_packages.py)
 #   scripts/cemrl.sh bench [CKPT]  build, run the benchmarks in bench/ (environment step,
 #                           matrix products, the full graph on the shipped weights or on CKPT)
 # The catkin workspace lives in $CEMRL_WS (default: .ws/ in the clone, ignored by git),
@@ -78,16 +80,17 @@ run_tests() {
   grep -E '^\[ *(RUN|OK|FAILED|PASSED) *\]|^\[ROSTEST\]|^\[ROSUNIT\]|FAILURE|Error' "$ws/test.log" | tail -n 400 || true
   local summary
   summary=$(catkin_test_results --verbose "$ws/build/test_results" 2>&1) || rc=1
-  printf '%s\n' "$summary" | tail -n 80
-  local line tests errors failures
-  line=$(grep -E '^Summary:' <<<"$summary" || true)
-  tests=$(sed -E 's/.* ([0-9]+) tests.*/\1/' <<<"$line")
-  errors=$(sed -E 's/.* ([0-9]+) errors.*/\1/' <<<"$line")
-  failures=$(sed -E 's/.* ([0-9]+) failures.*/\1/' <<<"$line")
-  if [ -z "$line" ] || [ "${tests:-0}" -eq 0 ]; then
+  # Its per-file lines, not its Summary: that one counts each gtest case twice and
+  # counts skipped cases in its total.
+  printf '%s\n' "$summary" | grep -v '^Summary:' | tail -n 80
+  # "tests: N passed, M failed, K skipped", counted per test case from the XML files;
+  # skipped (DISABLED_, GTEST_SKIP) never count as passed.
+  local counted=0
+  /usr/bin/python3 "$repo/scripts/test_summary.py" "$ws/build/test_results" || counted=$?
+  if [ -z "$(find "$ws/build/test_results" -name '*.xml' 2>/dev/null)" ]; then
     log "no test results found"; tail -n 80 "$ws/test.log"; exit 1
   fi
-  echo "tests: $((tests - errors - failures)) passed, $((errors + failures)) failed"
+  [ "$counted" -eq 0 ] || rc=1
   if [ "$rc" -ne 0 ]; then
     log "tests failed; full log: $ws/test.log"
     exit 1
@@ -97,8 +100,20 @@ run_tests() {
 cmd=${1:-help}
 case "$cmd" in
   build) install_packages; build ;;
+  packages)
+    install_packages
+    /usr/bin/python3 "$repo/scripts/check_packages.py" "$repo" ;;
   test)
     install_packages
+    # Every program and Python module the scripts, launch files and tests use must come
+    # from the package list (or a minbase root), not from what this machine happens to
+    # have: a second machine would lack it (issue 48).
+    log "package list covers every command and import (scripts/check_packages.py)"
+    /usr/bin/python3 "$repo/scripts/check_packages.py" "$repo"
+    # No core layer includes a layer above it, nor ROS (issue 45; the order and the
+    # known exceptions: scripts/check_layers.py, scripts/layer_exceptions.txt).
+    log "layering of the core (scripts/check_layers.py)"
+    /usr/bin/python3 "$repo/scripts/check_layers.py" "$repo"
     # The docs' relative links and anchors (a second, cheap check of the README's truth).
     log "documentation links (scripts/check_docs.py)"
     /usr/bin/python3 "$repo/scripts/check_docs.py" "$repo"
@@ -133,5 +148,5 @@ case "$cmd" in
     ckpt=$(realpath "${2:-$repo/weights/cheetah_non_stationary_vel/model.ckpt}")
     roslaunch "$repo/bench/graph_bench.launch" checkpoint:="$ckpt" count:=20000
     roslaunch "$repo/bench/graph_bench.launch" checkpoint:="$ckpt" count:=20000 nodelets:=true ;;
-  *) sed -n '2,11p' "$0"; [ "$cmd" = help ] || exit 2 ;;
+  *) sed -n '2,13p' "$0"; [ "$cmd" = help ] || exit 2 ;;
 esac
