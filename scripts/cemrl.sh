@@ -117,6 +117,10 @@ case "$cmd" in
     # The docs' relative links and anchors (a second, cheap check of the README's truth).
     log "documentation links (scripts/check_docs.py)"
     /usr/bin/python3 "$repo/scripts/check_docs.py" "$repo"
+    # Every number of the README's results table is in its model's docs/results files
+    # (issue 41; scripts/results_all.sh writes them).
+    log "README results table against docs/results (scripts/check_results_numbers.py)"
+    /usr/bin/python3 "$repo/scripts/check_results_numbers.py" "$repo"
     build
     # In a subshell: the sanitizer workspace below must not get this one as an underlay
     # (a program it lacks would be found here, uninstrumented).
