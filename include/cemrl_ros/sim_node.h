@@ -33,6 +33,10 @@ class SimNode {
 
  private:
   enum class Mode { Lockstep, RealTime };
+  // A reset asked for by ~reset_episode, applied by the stepping loop.
+  struct PendingReset {
+    std::optional<cemrl::Task> task;  // none: draw one from the task set
+  };
 
   void startEpisode(const std::optional<cemrl::Task>& task);
   void stepOnce(const Eigen::VectorXd& action);
@@ -61,6 +65,7 @@ class SimNode {
   double action_hold_ = 0.5;
   double startup_timeout_ = 10.0;
   uint64_t seed_ = 0;
+  cemrl::TaskSplit split_ = cemrl::TaskSplit::Train;  // ~task_split, for tasks by index
   bool publish_clock_ = false;
   double status_period_ = 1.0;
   int state_decimation_ = 1;  // joint_states and tf every N-th step
@@ -83,7 +88,7 @@ class SimNode {
   bool have_action_ = false;
   Transition msg_;
 
-  std::optional<std::optional<cemrl::Task>> pending_reset_;
+  std::optional<PendingReset> pending_reset_;
   bool paused_ = false;
   bool inject_divergence_ = false;
   double episode_return_ = 0.0;

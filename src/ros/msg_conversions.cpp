@@ -1,6 +1,7 @@
 #include "cemrl_ros/msg_conversions.h"
 
 #include <cmath>
+#include <stdexcept>
 
 namespace cemrl_ros {
 
@@ -25,6 +26,39 @@ cemrl::Task fromMsg(const Task& msg, cemrl::TaskFamily fallback_family) {
   task.params = msg.params;
   cemrl::validateTask(task);
   return task;
+}
+
+CommandedTask taskFromCommand(const Task& msg, const cemrl::TaskSet& set,
+                              cemrl::TaskSplit split, cemrl::TaskFamily fallback_family,
+                              bool out_of_range_ok) {
+  if (msg.index < -1) {
+    throw std::invalid_argument("task index " + std::to_string(msg.index) +
+                                " is neither a task set index (>= 0) nor -1 (a commanded task)");
+  }
+  CommandedTask out;
+  if (msg.params.empty() && msg.index >= 0) {
+    out.task = set.at(split, msg.index);
+    if (!msg.name.empty() && cemrl::taskFamilyFromString(msg.name) != out.task.family) {
+      throw std::invalid_argument("task index " + std::to_string(msg.index) + " is " +
+                                  out.task.describe() + ", not a " + msg.name + " task");
+    }
+    return out;
+  }
+  if (msg.index > 0) {
+    throw std::invalid_argument(
+        "task index " + std::to_string(msg.index) +
+        " given with params: give either an index into the task set (params empty) or "
+        "params (index -1), not both");
+  }
+  out.task = fromMsg(msg, fallback_family);
+  const std::string outside = set.outsideTrainedRange(out.task);
+  if (!outside.empty()) {
+    if (!out_of_range_ok) {
+      throw std::invalid_argument(outside + "; set out_of_range_ok to command it anyway");
+    }
+    out.warning = outside + " (out_of_range_ok)";
+  }
+  return out;
 }
 
 void toMsg(const cemrl::Transition& t, Transition& out) {

@@ -47,7 +47,8 @@ SimNode::SimNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh)
   if (split != "train" && split != "test") {
     throw std::invalid_argument("~task_split must be 'train' or 'test', got '" + split + "'");
   }
-  env_->setTaskSplit(split == "test" ? cemrl::TaskSplit::Test : cemrl::TaskSplit::Train);
+  split_ = split == "test" ? cemrl::TaskSplit::Test : cemrl::TaskSplit::Train;
+  env_->setTaskSplit(split_);
   publish_clock_ = pnh_.param("publish_clock", nh_.param("/use_sim_time", false));
   status_period_ = pnh_.param("status_period", 1.0);
   state_decimation_ = pnh_.param("state_decimation", 1);
@@ -201,9 +202,9 @@ void SimNode::publish(const cemrl::Transition& t) {
 
 bool SimNode::applyPendingReset() {
   if (!pending_reset_) return false;
-  const auto task = *pending_reset_;
+  const PendingReset reset = *pending_reset_;
   pending_reset_.reset();
-  startEpisode(task);
+  startEpisode(reset.task);
   return true;
 }
 
@@ -294,27 +295,44 @@ void SimNode::onAction(const Action::ConstPtr& msg) {
 bool SimNode::onReset(ResetEpisode::Request& req, ResetEpisode::Response& res) {
   try {
     std::optional<cemrl::Task> task;
-    if (req.use_task) task = fromMsg(req.task, env_->config().tasks.family);
-    if (task) env_->checkTaskFits(*task);
-    pending_reset_ = task;
+    std::string warning;
+    if (req.use_task) {
+      CommandedTask commanded = taskFromCommand(req.task, env_->taskSet(), split_,
+                                                env_->config().tasks.family, req.out_of_range_ok);
+      env_->checkTaskFits(commanded.task);
+      task = std::move(commanded.task);
+      warning = std::move(commanded.warning);
+    }
+    pending_reset_ = PendingReset{task};
     res.success = true;
     res.episode = static_cast<uint32_t>(episodes_ + 1);
     res.message = "episode " + std::to_string(res.episode) + " starts with " +
                   (task ? task->describe() : std::string("a drawn task"));
+    if (!warning.empty()) {
+      res.message += "; " + warning;
+      ROS_WARN("sim: %s", res.message.c_str());
+    }
   } catch (const std::exception& e) {
     res.success = false;
     res.message = e.what();
+    ROS_WARN("sim: reset_episode refused: %s", e.what());
   }
   return true;
 }
 
 bool SimNode::onSetTask(SetTask::Request& req, SetTask::Response& res) {
   try {
-    const cemrl::Task task = fromMsg(req.task, env_->config().tasks.family);
-    env_->setTask(task);
+    const CommandedTask commanded = taskFromCommand(
+        req.task, env_->taskSet(), split_, env_->config().tasks.family, req.out_of_range_ok);
+    env_->setTask(commanded.task);
     res.success = true;
-    res.message = "task " + task.describe() + " applies from the next step";
-    ROS_INFO("sim: %s", res.message.c_str());
+    res.message = "task " + commanded.task.describe() + " applies from the next step";
+    if (commanded.warning.empty()) {
+      ROS_INFO("sim: %s", res.message.c_str());
+    } else {
+      res.message += "; " + commanded.warning;
+      ROS_WARN("sim: %s", res.message.c_str());
+    }
   } catch (const std::exception& e) {
     res.success = false;
     res.message = e.what();

@@ -286,13 +286,33 @@ class SimLockstep : public testing::Test {
         << "the sim did not wait for the answer";
   }
 
-  cemrl_ros::SetTask::Response setTask(const std::string& name, const Actions& params) {
+  // index -1: a commanded task; >= 0 with no params: a task of the sim's task set.
+  cemrl_ros::SetTask::Response setTask(const std::string& name, const Actions& params,
+                                       int index = -1, bool out_of_range_ok = false) {
     cemrl_ros::SetTask srv;
     srv.request.task.name = name;
-    srv.request.task.index = 7;  // a commanded task is index -1 whatever this says
+    srv.request.task.index = index;
     srv.request.task.params = params;
+    srv.request.out_of_range_ok = out_of_range_ok;
     EXPECT_TRUE(policy().setTask().call(srv)) << "set_task call failed";
     return srv.response;
+  }
+
+  // Holds a transition and pauses the sim, so that calls may take longer than the
+  // action timeout (a task set before the hold could be used up by an episode's last
+  // step, and the next episode would draw its own). Returns the held index.
+  size_t holdPaused() {
+    const size_t i = policy().hold(g_action_timeout, 2);
+    if (i == kNone) return kNone;
+    std_srvs::SetBool pause;
+    pause.request.data = true;
+    if (!policy().pause().call(pause)) return kNone;
+    return i;
+  }
+  bool unpause() {
+    std_srvs::SetBool pause;
+    pause.request.data = false;
+    return policy().pause().call(pause);
   }
 };
 
@@ -427,6 +447,93 @@ TEST_F(SimLockstep, SetTaskRefusesInvalidTasks) {
   EXPECT_EQ(next.msg->task.index, -1);
 }
 
+// The sim's config trains on goal velocities 0.5 to 3 m/s (test split: 30 tasks). A
+// goal outside that range is refused with the range in the message unless the request
+// says it is meant; task indices refer to the task set and must exist.
+TEST_F(SimLockstep, SetTaskChecksTheTrainedRangeAndTaskIndex) {
+  const size_t i = holdPaused();
+  ASSERT_NE(i, kNone);
+  for (const double goal : {1e9, 3.01, 0.2, -1.0}) {
+    const cemrl_ros::SetTask::Response res = setTask("goal_velocity", {goal});
+    EXPECT_FALSE(res.success) << goal << " m/s was accepted: " << res.message;
+    EXPECT_NE(res.message.find("0.5 to 3 m/s"), std::string::npos)
+        << "the refusal must state the trained range: " << res.message;
+    EXPECT_NE(res.message.find("out_of_range_ok"), std::string::npos) << res.message;
+  }
+  cemrl_ros::SetTask::Response res = setTask("goal_velocity", {3.0});
+  EXPECT_TRUE(res.success) << "the range's end is inside it: " << res.message;
+  for (const int index : {999999, 30, -2}) {
+    res = setTask("", {}, index);
+    EXPECT_FALSE(res.success) << "task index " << index << " was accepted: " << res.message;
+    EXPECT_FALSE(res.message.empty());
+  }
+  EXPECT_NE(setTask("", {}, 999999).message.find("30 tasks"), std::string::npos);
+  res = setTask("goal_velocity", {1.0}, 7);
+  EXPECT_FALSE(res.success) << "an index and params in one request: " << res.message;
+  res = setTask("goal_direction", {}, 3);
+  EXPECT_FALSE(res.success) << "task 3 is a goal velocity: " << res.message;
+
+  // Meant: a goal outside the range, with the flag; the reply says it is outside.
+  res = setTask("goal_velocity", {4.5}, -1, true);
+  EXPECT_TRUE(res.success) << res.message;
+  EXPECT_NE(res.message.find("outside the trained range"), std::string::npos) << res.message;
+  ASSERT_TRUE(unpause());
+  Received next = stepHeld(i, kCruise);
+  ASSERT_TRUE(next.msg);
+  EXPECT_EQ(next.msg->task.params, Actions{4.5});
+  EXPECT_EQ(next.msg->task.index, -1);
+
+  // A task of the set by index: its own parameter and index.
+  const size_t j = holdPaused();
+  ASSERT_NE(j, kNone);
+  res = setTask("", {}, 3);
+  EXPECT_TRUE(res.success) << res.message;
+  ASSERT_TRUE(unpause());
+  next = stepHeld(j, kCruise);
+  ASSERT_TRUE(next.msg);
+  EXPECT_EQ(next.msg->task.name, "goal_velocity");
+  EXPECT_EQ(next.msg->task.index, 3);
+  ASSERT_EQ(next.msg->task.params.size(), 1u);
+  EXPECT_GE(next.msg->task.params[0], 0.5);
+  EXPECT_LE(next.msg->task.params[0], 3.0);
+}
+
+TEST_F(SimLockstep, ResetEpisodeChecksTheTrainedRangeAndTaskIndex) {
+  const size_t i = policy().hold(g_action_timeout, 2);
+  ASSERT_NE(i, kNone);
+  const Transition held = *policy().at(i, 0).msg;
+  cemrl_ros::ResetEpisode srv;
+  srv.request.use_task = true;
+  srv.request.task.name = "goal_velocity";
+  srv.request.task.index = -1;
+  srv.request.task.params = {1e9};
+  ASSERT_TRUE(policy().reset().call(srv));
+  EXPECT_FALSE(srv.response.success) << srv.response.message;
+  EXPECT_NE(srv.response.message.find("0.5 to 3 m/s"), std::string::npos) << srv.response.message;
+  srv.request.task.params = {};
+  srv.request.task.index = 999999;
+  ASSERT_TRUE(policy().reset().call(srv));
+  EXPECT_FALSE(srv.response.success) << srv.response.message;
+  EXPECT_NE(srv.response.message.find("does not exist"), std::string::npos) << srv.response.message;
+  // Neither started an episode.
+  Received on = stepHeld(i, kCruise);
+  ASSERT_TRUE(on.msg);
+  EXPECT_EQ(on.msg->episode, held.episode) << "a refused reset started an episode";
+  EXPECT_FALSE(on.msg->reset);
+
+  // With the flag the reset goes through and the episode runs on the goal.
+  srv.request.task.index = -1;
+  srv.request.task.params = {3.5};
+  srv.request.out_of_range_ok = true;
+  ASSERT_TRUE(policy().reset().call(srv));
+  EXPECT_TRUE(srv.response.success) << srv.response.message;
+  const Received start = policy().at(i + 2, kPatience);
+  ASSERT_TRUE(start.msg) << "no new episode";
+  EXPECT_TRUE(start.msg->reset) << describe(*start.msg);
+  EXPECT_EQ(start.msg->episode, srv.response.episode);
+  EXPECT_EQ(start.msg->task.params, Actions{3.5});
+}
+
 TEST_F(SimLockstep, ResetEpisodeStartsAnEpisodeWithTheTask) {
   const size_t i = policy().hold(g_action_timeout);
   ASSERT_NE(i, kNone) << "no transition";
@@ -467,11 +574,13 @@ TEST_F(SimLockstep, ResetEpisodeStartsAnEpisodeWithTheTask) {
   EXPECT_EQ(drawn.msg->episode, srv.response.episode);
   EXPECT_GE(drawn.msg->task.index, 0) << "a drawn task has its task-set index";
 
-  // Invalid tasks are refused up front and the episode goes on.
+  // Invalid tasks are refused up front and the episode goes on. Index -1: commanded
+  // tasks (params empty with an index >= 0 would name a task of the set).
   const double nan = std::numeric_limits<double>::quiet_NaN();
   for (const auto& params : {Actions{nan}, Actions{}}) {
     srv.request.use_task = true;
     srv.request.task.name = "goal_velocity";
+    srv.request.task.index = -1;
     srv.request.task.params = params;
     ASSERT_TRUE(policy().reset().call(srv));
     EXPECT_FALSE(srv.response.success);

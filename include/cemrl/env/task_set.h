@@ -1,6 +1,8 @@
 #pragma once
 
+#include <optional>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "cemrl/env/env_config.h"
@@ -30,6 +32,23 @@ class TaskSet {
   // The task every episode starts with (config.start_task), or nullptr: draw one.
   const Task* startTask(TaskSplit split) const;
 
+  // Task `index` of `split`. Throws std::invalid_argument, naming the split's size, for
+  // an index it does not have.
+  const Task& at(TaskSplit split, int index) const;
+
+  // The parameter range a family was trained on: goal velocities [tasks.low,
+  // tasks.high] (m/s), the fixed families the values they take in the set. Commands
+  // outside it ask the model for something it has never seen.
+  struct Range {
+    double low = 0.0;
+    double high = 0.0;
+  };
+  // std::nullopt when the set has no task of `family`.
+  std::optional<Range> trainedRange(TaskFamily family) const;
+  // Empty when `task`'s parameter lies inside its family's trained range (ends
+  // included); otherwise a sentence saying so that states the range.
+  std::string outsideTrainedRange(const Task& task) const;
+
   // Tasks a family contributes without drawing (0 for goal velocities).
   static int fixedTaskCount(TaskFamily family);
 
@@ -41,6 +60,8 @@ class TaskSet {
   std::vector<Task> test_;
   int num_base_tasks_ = 1;
   int start_task_ = -1;
+  std::vector<TaskFamily> families_;
+  double low_ = 0.0, high_ = 0.0;  // goal velocity range (config.low / high)
 };
 
 }  // namespace cemrl

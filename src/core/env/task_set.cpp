@@ -1,6 +1,7 @@
 #include "cemrl/env/task_set.h"
 
 #include <algorithm>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -26,7 +27,10 @@ int TaskSet::fixedTaskCount(TaskFamily family) {
 
 TaskSet::TaskSet(const TaskSetConfig& config)
     : num_base_tasks_(static_cast<int>(config.baseTasks().size())),
-      start_task_(config.start_task) {
+      start_task_(config.start_task),
+      families_(config.baseTasks()),
+      low_(config.low),
+      high_(config.high) {
   if (!config.mixed() && config.family == TaskFamily::GoalDirection) {
     train_ = {goalDirectionTask(+1.0, 0), goalDirectionTask(-1.0, 1)};
     test_ = train_;
@@ -70,6 +74,50 @@ const std::vector<Task>& TaskSet::tasks(TaskSplit split) const {
 
 const Task* TaskSet::startTask(TaskSplit split) const {
   return start_task_ >= 0 ? &tasks(split)[start_task_] : nullptr;
+}
+
+const Task& TaskSet::at(TaskSplit split, int index) const {
+  const auto& pool = tasks(split);
+  if (index < 0 || index >= static_cast<int>(pool.size())) {
+    throw std::invalid_argument(
+        "task index " + std::to_string(index) + " does not exist: the " +
+        (split == TaskSplit::Train ? "train" : "test") + " task set has " +
+        std::to_string(pool.size()) + " tasks, 0 to " + std::to_string(pool.size() - 1));
+  }
+  return pool[index];
+}
+
+std::optional<TaskSet::Range> TaskSet::trainedRange(TaskFamily family) const {
+  if (std::find(families_.begin(), families_.end(), family) == families_.end()) {
+    return std::nullopt;
+  }
+  if (family == TaskFamily::GoalVelocity) return Range{low_, high_};
+  // The fixed families' values are the same in both splits.
+  std::optional<Range> range;
+  for (const Task& t : train_) {
+    if (t.family != family) continue;
+    if (!range) range = Range{t.params[0], t.params[0]};
+    range->low = std::min(range->low, t.params[0]);
+    range->high = std::max(range->high, t.params[0]);
+  }
+  return range;
+}
+
+std::string TaskSet::outsideTrainedRange(const Task& task) const {
+  const std::optional<Range> range = trainedRange(task.family);
+  if (!range) {
+    std::string families;
+    for (TaskFamily f : families_) families += (families.empty() ? "" : ", ") + toString(f);
+    return "the task set has no " + task.name() + " tasks (it has " + families + ")";
+  }
+  if (task.params.size() == 1 && task.params[0] >= range->low && task.params[0] <= range->high) {
+    return "";
+  }
+  std::ostringstream out;
+  out << "task " << task.describe() << " lies outside the trained range of " << task.name()
+      << ", " << range->low << " to " << range->high;
+  if (task.family == TaskFamily::GoalVelocity) out << " m/s (env.tasks.low, env.tasks.high)";
+  return out.str();
 }
 
 const Task& TaskSet::draw(TaskSplit split, std::mt19937_64& rng, int other_than) const {
