@@ -16,6 +16,8 @@
   <arg name="mode" default="realtime" doc="realtime (20 Hz, as a robot) or lockstep (as fast as the graph answers)"/>
   <arg name="use_sim_time" default="false" doc="publish /clock and stamp with simulated time"/>
   <arg name="status_period" default="1.0" doc="seconds between status lines"/>
+  <arg name="respawn" default="true" doc="restart a node that dies (sim, inference, policy, gait) after respawn_delay; false: a dead node stays dead (a dead sim ends the launch)"/>
+  <arg name="respawn_delay" default="1.0" doc="seconds before a dead node is restarted"/>
 
   <param if="$(eval controller not in ('gait', 'policy'))" name="controller_error"
          value="$(find controller_must_be_gait_or_policy)"/>
@@ -29,6 +31,8 @@
     <arg name="seed" value="$(arg seed)"/>
     <arg name="use_sim_time" value="$(arg use_sim_time)"/>
     <arg name="status_period" value="$(arg status_period)"/>
+    <arg name="respawn" value="$(arg respawn)"/>
+    <arg name="respawn_delay" value="$(arg respawn_delay)"/>
   </include>
 
   <group if="$(eval controller == 'gait')">
@@ -39,9 +43,12 @@
       <arg name="seed" value="$(arg seed)"/>
       <arg name="use_sim_time" value="$(arg use_sim_time)"/>
       <arg name="status_period" value="$(arg status_period)"/>
+      <arg name="respawn" value="$(arg respawn)"/>
+      <arg name="respawn_delay" value="$(arg respawn_delay)"/>
     </include>
     <group ns="$(arg ns)">
-      <node pkg="cemrl_ros" type="gait_node" name="gait" output="screen"/>
+      <node pkg="cemrl_ros" type="gait_node" name="gait" output="screen"
+            respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)"/>
     </group>
   </group>
 </launch>

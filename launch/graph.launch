@@ -26,8 +26,10 @@
   <arg name="use_sim_time" default="false" doc="publish /clock and stamp with simulated time"/>
   <arg name="state_decimation" default="1" doc="sim: publish joint_states and tf every N-th step (1: every step)"/>
   <arg name="status_period" default="1.0" doc="sim: seconds between status lines in the log (0: none)"/>
-  <arg name="respawn" default="false" doc="restart inference and policy when they die (the sim waits for them in lockstep)"/>
-  <arg name="nodelets" default="false" doc="true: sim, inference and policy as nodelets in one manager (messages in memory, no TCP between them; respawn does not apply)"/>
+  <arg name="respawn" default="true" doc="restart sim, inference and policy when one dies (after respawn_delay; the policy acts on its last belief meanwhile and says so at ERROR, the sim applies zeros); nodelets:=true: the manager and the nodelet loaders are restarted instead. false: they stay dead, and a dead sim (or manager) ends the launch"/>
+  <arg name="respawn_delay" default="1.0" doc="seconds roslaunch waits before restarting a dead node (respawn:=true)"/>
+  <arg name="stale_belief_error_ticks" default="20" doc="policy: actions in a row on a stale or prior belief before its diagnostics go to ERROR (20: 1 s at 20 Hz)"/>
+  <arg name="nodelets" default="false" doc="true: sim, inference and policy as nodelets in one manager (messages in memory, no TCP between them); respawn:=true then restarts the manager (all three nodelets go and come back together) and each loader, which loads its nodelet into the new manager"/>
   <arg name="output" default="screen" doc="where the nodes log: screen or log"/>
 
   <include file="$(find cemrl_ros)/launch/sim.launch" ns="$(arg ns)">
@@ -45,6 +47,8 @@
     <arg name="state_decimation" value="$(arg state_decimation)"/>
     <arg name="manager" value="$(eval 'manager' if nodelets else '')"/>
     <arg name="output" value="$(arg output)"/>
+    <arg name="respawn" value="$(arg respawn)"/>
+    <arg name="respawn_delay" value="$(arg respawn_delay)"/>
   </include>
   <group ns="$(arg ns)">
     <!-- Not required: without beliefs the policy still acts (on the last belief or the
@@ -57,22 +61,29 @@
       <param name="deterministic" value="$(arg deterministic)"/>
       <param name="seed" value="$(arg policy_seed)"/>
       <param name="belief_timeout" value="$(arg belief_timeout)"/>
+      <param name="stale_belief_error_ticks" value="$(arg stale_belief_error_ticks)"/>
       <param name="ablation" value="$(arg ablation)"/>
       <param name="z_noise_std" value="$(arg z_noise_std)"/>
     </group>
     <group unless="$(arg nodelets)">
       <node pkg="cemrl_ros" type="inference_node" name="inference" output="$(arg output)"
-            respawn="$(arg respawn)"/>
+            respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)"/>
       <node pkg="cemrl_ros" type="policy_node" name="policy" output="$(arg output)"
-            respawn="$(arg respawn)"/>
+            respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)"/>
     </group>
     <group if="$(arg nodelets)">
+      <!-- A loader ends when its manager's bond breaks; respawned, it loads its nodelet
+           into the manager that replaced the dead one. respawn and required exclude
+           each other in roslaunch. -->
       <node pkg="nodelet" type="nodelet" name="manager" args="manager" output="$(arg output)"
-            required="true"/>
+            respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)"
+            required="$(eval not respawn)"/>
       <node pkg="nodelet" type="nodelet" name="inference" output="$(arg output)"
-            args="load cemrl_ros/InferenceNodelet manager"/>
+            args="load cemrl_ros/InferenceNodelet manager"
+            respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)"/>
       <node pkg="nodelet" type="nodelet" name="policy" output="$(arg output)"
-            args="load cemrl_ros/PolicyNodelet manager"/>
+            args="load cemrl_ros/PolicyNodelet manager"
+            respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)"/>
     </group>
   </group>
 </launch>

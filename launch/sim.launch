@@ -22,6 +22,8 @@
   <arg name="status_period" default="1.0" doc="seconds between status lines in the log (0: none)"/>
   <arg name="manager" default="" doc="nodelet manager to load the sim into (cemrl_ros/SimNodelet); empty: its own process, sim_node"/>
   <arg name="output" default="screen" doc="where the nodes log: screen or log"/>
+  <arg name="respawn" default="false" doc="restart the sim when it dies (a new episode starts); false: the sim is required, and its death ends the launch"/>
+  <arg name="respawn_delay" default="1.0" doc="seconds roslaunch waits before restarting a dead sim (respawn:=true)"/>
 
   <param name="/use_sim_time" value="$(arg use_sim_time)"/>
   <group>
@@ -39,10 +41,15 @@
       <param name="status_period" value="$(arg status_period)"/>
       <param name="state_decimation" value="$(arg state_decimation)"/>
     </group>
+    <!-- respawn and required exclude each other in roslaunch. -->
     <node unless="$(eval manager != '')" pkg="cemrl_ros" type="sim_node" name="sim"
-          output="$(arg output)" required="true"/>
+          output="$(arg output)" respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)"
+          required="$(eval not respawn)"/>
+    <!-- The loader re-loads the nodelet into a respawned manager. -->
     <node if="$(eval manager != '')" pkg="nodelet" type="nodelet" name="sim"
-          args="load cemrl_ros/SimNodelet $(arg manager)" output="$(arg output)" required="true"/>
+          args="load cemrl_ros/SimNodelet $(arg manager)" output="$(arg output)"
+          respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)"
+          required="$(eval not respawn)"/>
     <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"/>
   </group>
 </launch>

@@ -9,7 +9,9 @@
 // has not come within ~belief_timeout is answered anyway, on the last belief of the same
 // episode, or on the prior mean of class 0 when there is none (a reset marker, or no
 // belief yet this episode: the prior is then what the encoder would say). Such answers,
-// and beliefs that come after them (late), are counted in the diagnostics.
+// and beliefs that come after them (late), are counted in the diagnostics. More than
+// ~stale_belief_error_ticks such answers in a row (the inference node is down) turn
+// the diagnostics to ERROR, with a ROS_ERROR line every 5 s while it lasts.
 //
 // Subscribes
 //   transition       (cemrl_ros/Transition)   wrong sizes / NaN: rejected and counted
@@ -21,7 +23,10 @@
 //   effort_command   (sensor_msgs/JointState) name + effort (N m) = action * the joint's
 //                                             URDF effort limit, in actuator order;
 //                                             not published without robot_description
-//   /diagnostics     actions, fallbacks (last belief / prior), late beliefs, rejected
+//   /diagnostics     ERROR while (or, once, after) more than ~stale_belief_error_ticks
+//                    actions in a row went out without a fresh belief; WARN for late or
+//                    missing beliefs and rejected messages; counters: actions,
+//                    fallbacks (last belief / prior), late beliefs, rejected
 //                    transitions and beliefs, model version, reload counters, latency
 // Services
 //   ~load_checkpoint (cemrl_ros/LoadCheckpoint)  load a file now; a bad one is refused
@@ -35,6 +40,9 @@
 //   ~belief_timeout     double  0.1     s to wait for a transition's belief before acting
 //                                       on the last one; keep it below the sim's
 //                                       action_timeout (lockstep)
+//   ~stale_belief_error_ticks  int  20   actions (ticks) in a row on a stale or prior
+//                                       belief before the diagnostics go to ERROR (1 s
+//                                       at the cheetah's 20 Hz); >= 1
 //   ~ablation           string  checkpoint  what the policy sees of z (paper sec. 7.2):
 //                                       checkpoint (the ablation the model was trained
 //                                       with, usually none), none, noise (z + N(0, s^2)),
@@ -92,7 +100,9 @@ class PolicyNode {
   // Answers the transitions whose belief is overdue (fallback belief).
   void expirePending(const ros::WallTime& now);
   // Publishes the action (and effort command) for `t` on `z`. Model lock held.
-  void act(const Transition& t, const Eigen::VectorXf& z, const ros::WallTime& received);
+  // `fresh`: on the transition's own belief (else a fallback, counted as stale).
+  void act(const Transition& t, const Eigen::VectorXf& z, const ros::WallTime& received,
+           bool fresh);
   void actOnFallback(const Transition& t, const ros::WallTime& received);
   void install(std::unique_ptr<cemrl::CemrlModel> model, const std::string& path);
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
@@ -106,6 +116,7 @@ class PolicyNode {
 
   bool deterministic_ = true;
   double belief_timeout_ = 0.1;
+  int stale_error_ticks_ = 20;
   std::string ablation_mode_ = "checkpoint";
   cemrl::LatentAblationConfig ablation_param_;  // ~ablation other than checkpoint
   std::mt19937_64 rng_;
@@ -139,6 +150,8 @@ class PolicyNode {
   uint64_t actions_ = 0, on_last_belief_ = 0, on_prior_ = 0, late_beliefs_ = 0;
   uint64_t finals_ = 0, rejected_transitions_ = 0, rejected_beliefs_ = 0, no_model_ = 0;
   uint64_t efforts_ = 0;
+  uint64_t stale_run_ = 0;         // actions in a row without a fresh belief
+  uint64_t period_stale_run_ = 0;  // the longest such run since the last report
   uint64_t diag_actions_ = 0, diag_fallbacks_ = 0, diag_rejected_ = 0;  // at the last report
   std::string last_rejection_;
   double latency_sum_ = 0.0, latency_max_ = 0.0;

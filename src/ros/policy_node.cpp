@@ -29,8 +29,12 @@ PolicyNode::PolicyNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh)
     : nh_(nh), pnh_(pnh), diagnostics_(nh_, pnh_, pnh_.getNamespace()) {
   deterministic_ = pnh_.param("deterministic", true);
   belief_timeout_ = pnh_.param("belief_timeout", 0.1);
+  stale_error_ticks_ = pnh_.param("stale_belief_error_ticks", 20);
   const int seed = pnh_.param("seed", 0);
   if (!(belief_timeout_ > 0)) throw std::invalid_argument("~belief_timeout must be > 0");
+  if (stale_error_ticks_ < 1) {
+    throw std::invalid_argument("~stale_belief_error_ticks must be >= 1 (actions in a row)");
+  }
   rng_.seed(static_cast<uint64_t>(seed));
   ablation_mode_ = pnh_.param<std::string>("ablation", "checkpoint");
   ablation_param_.seed = static_cast<uint64_t>(seed);
@@ -207,7 +211,7 @@ void PolicyNode::onTransition(const Transition::ConstPtr& msg) {
   if (early != early_.end()) {
     const Eigen::VectorXf z = early->z;
     early_.erase(early);
-    act(*msg, z, received);
+    act(*msg, z, received, true);
     return;
   }
   if (pending_.size() >= kMaxPending) {
@@ -241,7 +245,7 @@ void PolicyNode::onBelief(const TaskBelief::ConstPtr& msg) {
   if (pending != pending_.end()) {
     const Pending p = *pending;
     pending_.erase(pending);
-    act(*p.msg, z_, p.received);
+    act(*p.msg, z_, p.received, true);
     return;
   }
   if (std::find(answered_without_.begin(), answered_without_.end(), msg->header.stamp) !=
@@ -273,14 +277,25 @@ void PolicyNode::actOnFallback(const Transition& t, const ros::WallTime& receive
                     t.episode, t.step, belief_timeout_, last ? "last belief" : "prior (class 0)");
   if (last) {
     ++on_last_belief_;
-    act(t, last_z_, received);
+    act(t, last_z_, received, false);
   } else {
     ++on_prior_;
-    act(t, prior_z_, received);
+    act(t, prior_z_, received, false);
+  }
+  if (stale_run_ > static_cast<uint64_t>(stale_error_ticks_)) {
+    // A dead inference node leaves the robot on a task code that adapts to nothing:
+    // worse than a late belief, and it does not end by itself.
+    ROS_ERROR_THROTTLE(5.0,
+                       "policy: %lu actions in a row without a fresh belief (limit %d): is "
+                       "inference_node running and publishing on belief?",
+                       static_cast<unsigned long>(stale_run_), stale_error_ticks_);
   }
 }
 
-void PolicyNode::act(const Transition& t, const Eigen::VectorXf& z, const ros::WallTime& received) {
+void PolicyNode::act(const Transition& t, const Eigen::VectorXf& z, const ros::WallTime& received,
+                     bool fresh) {
+  stale_run_ = fresh ? 0 : stale_run_ + 1;
+  period_stale_run_ = std::max(period_stale_run_, stale_run_);
   for (int i = 0; i < obs_dim_; ++i) obs_z_(i, 0) = static_cast<float>(t.next_state[i]);
   obs_z_.block(obs_dim_, 0, latent_dim_, 1) = z;
   ablation_.apply(obs_z_.block(obs_dim_, 0, latent_dim_, 1));
@@ -322,9 +337,19 @@ void PolicyNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   diag_actions_ = actions_;
   diag_fallbacks_ = fallbacks;
   diag_rejected_ = rejected;
+  // The longest run of this period, so that an outage that ended between two reports
+  // is still seen at ERROR once.
+  const uint64_t stale_run = period_stale_run_;
+  period_stale_run_ = stale_run_;
   if (!model_) {
     stat.summary(diagnostic_msgs::DiagnosticStatus::WARN,
                  "no checkpoint loaded: publishing no actions");
+  } else if (stale_run > static_cast<uint64_t>(stale_error_ticks_)) {
+    stat.summaryf(diagnostic_msgs::DiagnosticStatus::ERROR,
+                  "%s on a stale or prior belief for %lu actions in a row (limit %d): no "
+                  "beliefs from inference",
+                  stale_run_ > 0 ? "acting" : "acted", static_cast<unsigned long>(stale_run),
+                  stale_error_ticks_);
   } else if (period_fallbacks > 0) {
     stat.summaryf(diagnostic_msgs::DiagnosticStatus::WARN,
                   "%lu of %lu actions since the last report without their belief (late or "
@@ -343,6 +368,7 @@ void PolicyNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   stat.add("actions published", actions_);
   stat.add("actions on the last belief (stale or missing)", on_last_belief_);
   stat.add("actions on the prior (no belief)", on_prior_);
+  stat.add("actions in a row without a fresh belief", stale_run_);
   stat.add("late beliefs", late_beliefs_);
   stat.add("final transitions (not answered)", finals_);
   stat.add("transitions rejected", rejected_transitions_);
