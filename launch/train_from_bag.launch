@@ -1,8 +1,14 @@
 <launch>
-  <!-- Offline training: trainer_node on bag files (record.launch writes them), no live
-       topics. The bags are read once at start into the replay buffer; bags that cannot
-       be read, or lack the topic, are reported in the log and skipped. Checkpoints go to
-       out_dir and are announced on the latched `ns/checkpoint` topic. -->
+  <!-- Offline training as a batch job: trainer_node on bag files (record.launch or a
+       plain `rosbag record /transition` writes them), no live topics. The bags are read
+       once at start into the replay buffer; bags that cannot be read, or lack the topic,
+       are reported in the log and skipped. Then `epochs` epochs of the config's update
+       (ELBO steps, then SAC updates) on the buffer, a progress line with an ETA after
+       each; the final checkpoint goes to out_dir/model.ckpt, is announced on the latched
+       `ns/checkpoint` topic and the trainer exits (status 0; 1 when no bag gave a
+       transition or an update failed), which ends this launch (required). epochs:=0
+       keeps the trainer serving instead: one update per transitions_per_update, until
+       stopped. -->
   <arg name="bags" default=""
        doc="bag files, separated by spaces or commas (e.g. &quot;a.bag,b.bag&quot;)"/>
   <arg name="bag_topic" default="transition"
@@ -13,9 +19,10 @@
        doc="trainer output directory (model.ckpt, checkpoint.ckpt, progress.csv); empty: the node's default ~/.ros/cemrl_trainer"/>
   <arg name="ns" default="/" doc="namespace of the trainer (its checkpoint topic and services)"/>
   <arg name="resume" default="false" doc="continue from out_dir's checkpoint (it holds the replay buffer)"/>
-  <arg name="transitions_per_update" default="4000" doc="new transitions between two updates"/>
-  <arg name="min_transitions" default="1000" doc="transitions in the buffer before the first update"/>
-  <arg name="max_updates" default="0" doc="stop updating after this many (0: no limit)"/>
+  <arg name="transitions_per_update" default="4000" doc="epochs:=0 only: new transitions between two updates"/>
+  <arg name="min_transitions" default="1000" doc="epochs:=0 only: transitions in the buffer before the first update"/>
+  <arg name="epochs" default="10" doc="epochs over the bags' data, then write the final checkpoint and exit; 0: serve (updates by transitions_per_update, min_transitions and max_updates) until stopped"/>
+  <arg name="max_updates" default="0" doc="epochs:=0 only: stop updating after this many (0: no limit)"/>
   <arg name="output" default="screen" doc="where the node logs: screen or log"/>
 
   <group ns="$(arg ns)">
@@ -31,6 +38,7 @@
       <param name="transitions_per_update" value="$(arg transitions_per_update)"/>
       <param name="min_transitions" value="$(arg min_transitions)"/>
       <param name="max_updates" value="$(arg max_updates)"/>
+      <param name="epochs" value="$(arg epochs)"/>
     </node>
   </group>
 </launch>

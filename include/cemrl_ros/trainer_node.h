@@ -3,6 +3,16 @@
 // trainer_node: learns CEMRL from live transitions and/or bag files and writes
 // checkpoints that the inference and policy nodes hot-reload.
 //
+// Two ways to run: serving (~epochs 0, the default) subscribes ~transition_topics, adds
+// bag data and live data as they come, updates every ~transitions_per_update and runs
+// until shut down. Batch (~epochs N > 0, train_from_bag.launch) reads all bags into the
+// replay buffer first, then runs N epochs of the config's update on it (each:
+// reconstruction.max_steps ELBO steps, fewer with early stopping, then train.sac_steps
+// SAC updates, evaluation and checkpoint by the config's schedule), logs each epoch with
+// an ETA, writes and announces its final checkpoint and exits with status 0; status 1
+// when no bag yields a transition, an update fails, or it is shut down early (it still
+// writes a checkpoint of what it learned then).
+//
 // Parameters (private):
 //   ~config_file (string, required)   YAML config (env, encoder, decoder, reconstruction,
 //                                     sac, train, eval sections), as for cemrl_train
@@ -14,6 +24,10 @@
 //   ~transitions_per_update (int, 4000)  new transitions between two updates
 //   ~min_transitions (int, 1000)      transitions before the first update
 //   ~max_updates (int, 0)             stop updating after this many (0: no limit)
+//   ~epochs (int, 0)                  > 0: batch mode, this many epochs over the bags'
+//                                     data, then exit (needs ~bags, no live topics;
+//                                     ~transitions_per_update, ~min_transitions and
+//                                     ~max_updates do not apply)
 //   ~progress_period (double, 10.0)   s between progress lines in the log
 //   ~initial_checkpoint (bool, false) a fresh run writes and announces its untrained
 //                                     model at start (a sampling policy's first data)
@@ -46,10 +60,16 @@ class TrainerNode {
   TrainerNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh);
   ~TrainerNode();
 
+  // Serves until ROS shuts down; in batch mode until the batch is done. Returns the
+  // process exit status.
+  int run();
+
  private:
   void onTransition(const Transition::ConstPtr& msg, uint32_t source);
   void readBags();
   void trainLoop();
+  // Batch mode (~epochs > 0): the whole job; sets exit_status_ and done_.
+  void runBatch();
   void runUpdate();
   void announce();
   bool onSave(SaveCheckpoint::Request& req, SaveCheckpoint::Response& res);
@@ -66,6 +86,7 @@ class TrainerNode {
   int transitions_per_update_ = 4000;
   int min_transitions_ = 1000;
   int max_updates_ = 0;
+  int epochs_ = 0;  // > 0: batch mode
   double progress_period_ = 10.0;
 
   std::vector<ros::Subscriber> subs_;
@@ -83,6 +104,8 @@ class TrainerNode {
   bool saved_ = false;
   std::string save_message_;
   std::atomic<bool> stop_{false};
+  std::atomic<bool> done_{false};  // batch mode: finished, exit_status_ holds the verdict
+  std::atomic<int> exit_status_{0};
   std::thread thread_;
 
   std::atomic<uint64_t> received_{0}, rejected_{0}, skipped_{0};

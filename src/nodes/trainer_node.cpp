@@ -8,10 +8,7 @@ int main(int argc, char** argv) {
   ros::NodeHandle keep_alive;
   try {
     cemrl_ros::TrainerNode node(ros::NodeHandle(), ros::NodeHandle("~"));
-    // Two threads: a save request waits for the training thread while transitions keep
-    // arriving.
-    ros::MultiThreadedSpinner spinner(2);
-    spinner.spin();
+    return node.run();
   } catch (const std::exception& e) {
     ROS_FATAL("trainer: %s", e.what());
     return 1;

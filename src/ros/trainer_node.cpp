@@ -1,5 +1,7 @@
 #include "cemrl_ros/trainer_node.h"
 
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 
 #include <rosbag/bag.h>
@@ -33,9 +35,11 @@ TrainerNode::TrainerNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh) 
   min_transitions_ = pnh_.param("min_transitions", 1000);
   max_updates_ = pnh_.param("max_updates", 0);
   progress_period_ = pnh_.param("progress_period", 10.0);
+  epochs_ = pnh_.param("epochs", 0);
   if (transitions_per_update_ < 1 || min_transitions_ < 1) {
     throw std::invalid_argument("~transitions_per_update and ~min_transitions must be >= 1");
   }
+  if (epochs_ < 0) throw std::invalid_argument("~epochs must be >= 0 (0: serve, no batch)");
   // Separates this run's episodes from those of earlier runs in a resumed buffer.
   session_ = static_cast<uint32_t>(ros::WallTime::now().sec);
 
@@ -48,7 +52,13 @@ TrainerNode::TrainerNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh) 
 
   checkpoint_pub_ = nh_.advertise<CheckpointInfo>("checkpoint", 1, true);
   save_srv_ = pnh_.advertiseService("save_checkpoint", &TrainerNode::onSave, this);
-  const auto topics = stringListParam(pnh_, "transition_topics", {"transition"});
+  const auto topics =
+      stringListParam(pnh_, "transition_topics", epochs_ > 0 ? std::vector<std::string>{}
+                                                             : std::vector<std::string>{"transition"});
+  if (epochs_ > 0 && (!topics.empty() || bags_.empty())) {
+    throw std::invalid_argument(
+        "~epochs > 0 trains on bags alone: set ~bags and leave ~transition_topics empty");
+  }
   for (size_t i = 0; i < topics.size(); ++i) {
     const uint32_t source = static_cast<uint32_t>(i + 1);
     subs_.push_back(nh_.subscribe<Transition>(
@@ -60,8 +70,13 @@ TrainerNode::TrainerNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh) 
   diag_timer_ = nh_.createTimer(ros::Duration(1.0), [this](const ros::TimerEvent&) {
     diagnostics_.update();
   });
-  ROS_INFO("trainer: %zu live topic(s), %zu bag(s), update every %d transitions, out %s",
-           topics.size(), bags_.size(), transitions_per_update_, out_dir.c_str());
+  if (epochs_ > 0) {
+    ROS_INFO("trainer: batch of %d epochs on %zu bag(s), out %s", epochs_, bags_.size(),
+             out_dir.c_str());
+  } else {
+    ROS_INFO("trainer: %zu live topic(s), %zu bag(s), update every %d transitions, out %s",
+             topics.size(), bags_.size(), transitions_per_update_, out_dir.c_str());
+  }
   // A fresh run can publish its untrained model so that a sampling policy collects the
   // first data with it (what cemrl_train's first epoch does); otherwise the policy has
   // nothing to act on until the first update, which needs data it cannot collect.
@@ -188,8 +203,144 @@ void TrainerNode::runUpdate() {
   }
 }
 
+int TrainerNode::run() {
+  // Two threads: a save request waits for the training thread while transitions keep
+  // arriving.
+  ros::AsyncSpinner spinner(2);
+  spinner.start();
+  while (ros::ok() && !done_) ros::WallDuration(0.05).sleep();
+  // The final checkpoint's announcement is queued for each subscriber; a moment of
+  // spinning lets it leave before the process ends.
+  if (done_ && ros::ok()) ros::WallDuration(0.5).sleep();
+  spinner.stop();
+  if (epochs_ == 0) return 0;
+  if (!done_) {
+    // Shut down from outside: the training thread saves what it has on its way out.
+    stop_ = true;
+    wake_.notify_all();
+    if (thread_.joinable()) thread_.join();
+  }
+  return exit_status_;
+}
+
+namespace {
+std::string duration(double seconds) {
+  const long s = std::lround(seconds);
+  char text[32];
+  if (s >= 3600) {
+    std::snprintf(text, sizeof(text), "%ldh%02ldm", s / 3600, (s % 3600) / 60);
+  } else if (s >= 60) {
+    std::snprintf(text, sizeof(text), "%ldm%02lds", s / 60, s % 60);
+  } else {
+    std::snprintf(text, sizeof(text), "%.1f s", seconds);
+  }
+  return text;
+}
+}  // namespace
+
+void TrainerNode::runBatch() {
+  auto finish = [this](int status) {
+    exit_status_ = status;
+    done_ = true;
+  };
+  std::vector<BufferEntry> batch;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    batch.swap(staged_);
+  }
+  uint64_t added = 0;
+  for (const BufferEntry& e : batch) {
+    try {
+      trainer_->addTransition(e.episode, e.step, e.state, e.action, e.reward, e.next_state,
+                              e.done, e.task_param, e.task_name);
+      ++added;
+    } catch (const std::exception& ex) {
+      ++rejected_;
+      ROS_WARN_THROTTLE(5.0, "trainer: buffer refused a transition: %s", ex.what());
+    }
+  }
+  batch.clear();
+  env_steps_ = trainer_->model().env_steps;
+  if (added == 0) {
+    if (received_ == 0) {
+      ROS_FATAL("trainer: none of the %zu bag(s) could be read or had transitions on '%s' "
+                "(see the errors above): nothing to train on",
+                bags_.size(), bag_topic_.c_str());
+    } else {
+      ROS_FATAL("trainer: none of the %lu transitions read from the bags fit the config "
+                "(%lu rejected, %lu reset markers or diverged; see the warnings above): "
+                "nothing to train on",
+                static_cast<unsigned long>(received_.load()),
+                static_cast<unsigned long>(rejected_.load()),
+                static_cast<unsigned long>(skipped_.load()));
+    }
+    finish(1);
+    return;
+  }
+  if (static_cast<uint64_t>(trainer_->buffer().size()) < added) {
+    ROS_WARN("trainer: the replay buffer keeps %lu of the bags' %lu transitions "
+             "(train.buffer_capacity)",
+             static_cast<unsigned long>(trainer_->buffer().size()),
+             static_cast<unsigned long>(added));
+  }
+  ROS_INFO("trainer: %lu transitions from %zu bag(s) in the buffer; %d epochs of up to %d "
+           "ELBO steps and %d SAC updates each",
+           static_cast<unsigned long>(added), bags_.size(), epochs_,
+           config_.reconstruction.max_steps, config_.train.sac_steps);
+
+  const ros::WallTime start = ros::WallTime::now();
+  cemrl::EpochLog log;
+  bool saved = false;  // the last update wrote a checkpoint
+  int done_epochs = 0;
+  for (; done_epochs < epochs_ && !stop_ && ros::ok(); ++done_epochs) {
+    try {
+      log = trainer_->update();
+    } catch (const std::exception& e) {
+      ++failed_updates_;
+      ROS_FATAL("trainer: epoch %d/%d failed: %s", done_epochs + 1, epochs_, e.what());
+      finish(1);
+      return;
+    }
+    ++updates_;
+    last_update_seconds_ = log.epoch_seconds;
+    saved = log.epoch % config_.train.checkpoint_every == 0;
+    if (saved) announce();
+    const double elapsed = (ros::WallTime::now() - start).toSec();
+    const int left = epochs_ - done_epochs - 1;
+    ROS_INFO("trainer: epoch %d/%d (model epoch %d) | elbo %.3f (%d steps) | q1 %.3f | "
+             "alpha %.3f | %.1f s | elapsed %s | ETA %s",
+             done_epochs + 1, epochs_, log.epoch, log.reconstruction.train_loss,
+             log.reconstruction.steps, log.sac.q1_loss, log.sac.alpha, log.epoch_seconds,
+             duration(elapsed).c_str(), duration(elapsed / (done_epochs + 1) * left).c_str());
+  }
+  const bool complete = done_epochs == epochs_;
+  try {
+    if (!saved) trainer_->saveCheckpoint();
+    if (ros::ok()) announce();
+  } catch (const std::exception& e) {
+    ROS_FATAL("trainer: writing the final checkpoint failed: %s", e.what());
+    finish(1);
+    return;
+  }
+  if (complete) {
+    ROS_INFO("trainer: done: %d epochs in %s; final checkpoint %s (version %u, epoch %d, %lu "
+             "env steps)",
+             epochs_, duration((ros::WallTime::now() - start).toSec()).c_str(),
+             trainer_->modelPath().c_str(), trainer_->model().version, trainer_->epoch(),
+             static_cast<unsigned long>(trainer_->model().env_steps));
+  } else {
+    ROS_WARN("trainer: stopped after %d of %d epochs; checkpoint of that state: %s",
+             done_epochs, epochs_, trainer_->modelPath().c_str());
+  }
+  finish(complete ? 0 : 1);
+}
+
 void TrainerNode::trainLoop() {
   readBags();
+  if (epochs_ > 0) {
+    runBatch();
+    return;
+  }
   std::vector<BufferEntry> batch;
   ros::WallTime last_progress = ros::WallTime::now();
   while (!stop_ && ros::ok()) {

@@ -5,6 +5,13 @@
 //   mixed: a missing path, a bag without the topic, the good bag, a truncated copy of it
 //   bad:   only bad ones (missing, no topic, wrong message type, not a bag, truncated, a
 //          transition whose state length was inflated to 8 GiB in the file)
+//   batch: train_from_bag.launch epochs:=3 on the good bag's transitions stored as
+//          `rosbag record /transition` stores them (absolute name), with the default
+//          bag_topic: it must run its epochs, write and announce its final checkpoint,
+//          exit 0 and end the launch by itself
+//   batch_bad: trainer_node alone (rosrun, for its exit status) in batch mode on bad
+//          bags only: exit status 1
+//   (mixed and bad run with epochs:=0: serving, as a live trainer)
 // The good bag holds three short episodes of an in-process cemrl::Environment (zero and
 // random actions) with their reset markers, one diverged step and another topic's
 // messages in between.
@@ -57,7 +64,8 @@ std::string readText(const std::string& path) {
 
 // The good bag: episodes of the tiny config's environment, as sim_node would publish
 // them. Returns the number of learnable transitions (neither reset marker nor diverged).
-uint64_t writeGoodBag(const std::string& path, const cemrl::EnvConfig& config) {
+uint64_t writeGoodBag(const std::string& path, const cemrl::EnvConfig& config,
+                      const std::string& topic = kTopic) {
   cemrl::Environment env(config);
   rosbag::Bag bag(path, rosbag::bagmode::Write);
   std::mt19937_64 rng(17);
@@ -70,7 +78,7 @@ uint64_t writeGoodBag(const std::string& path, const cemrl::EnvConfig& config) {
     msg.header.frame_id = "world";
     msg.diverged = diverged;
     if (diverged) msg.truncated = true;
-    bag.write(kTopic, msg.header.stamp, msg);
+    bag.write(topic, msg.header.stamp, msg);
     if (!msg.reset && !msg.diverged) ++learnable;
     // Another topic in between, which the trainer must leave alone.
     std_msgs::String other;
@@ -177,11 +185,28 @@ class Launch {
   }
   ~Launch() { stop(); }
 
+  // Waits for the process to end by itself: its exit status, or -1 on timeout (it is
+  // left running) or death by a signal.
+  int wait(double timeout) {
+    for (int i = 0; i < static_cast<int>(timeout * 10); ++i) {
+      if (pid_ <= 0) return status_;
+      int status = 0;
+      if (waitpid(pid_, &status, WNOHANG) == pid_) {
+        pid_ = -1;
+        status_ = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+        return status_;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    return -1;
+  }
+
   bool running() {
     if (pid_ <= 0) return false;
     int status = 0;
     if (waitpid(pid_, &status, WNOHANG) == 0) return true;
     pid_ = -1;
+    status_ = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     return false;
   }
   void stop() {
@@ -199,6 +224,7 @@ class Launch {
  private:
   std::string log_;
   pid_t pid_ = -1;
+  int status_ = -1;
 };
 
 // Lines of `log` that mention `text`.
@@ -223,8 +249,9 @@ struct World {
   std::string dir, config;
   std::string good, no_topic, wrong_type, not_a_bag, truncated, inflated, missing;
   uint64_t learnable = 0;
-  std::unique_ptr<Launch> mixed, bad;
-  std::unique_ptr<trainer_test::Checkpoints> mixed_checkpoints, bad_checkpoints;
+  std::string recorded;  // the good bag's transitions under /transition
+  std::unique_ptr<Launch> mixed, bad, batch, batch_bad;
+  std::unique_ptr<trainer_test::Checkpoints> mixed_checkpoints, bad_checkpoints, batch_checkpoints;
 };
 World* g_world = nullptr;
 
@@ -296,6 +323,42 @@ TEST_F(TrainerBag, ReportsBadBagsAndKeepsRunning) {
   EXPECT_EQ(res.version, 2u);
 }
 
+// Batch mode from a bag as `rosbag record /transition` writes it: the epochs run, the
+// final checkpoint is written and announced, the trainer exits 0 and roslaunch ends.
+TEST_F(TrainerBag, BatchRunsItsEpochsWritesTheCheckpointAndExits) {
+  const int status = world().batch->wait(kStartup + 60.0);
+  const std::string log = world().batch->log();
+  ASSERT_EQ(status, 0) << "roslaunch did not end by itself with the batch; its log:\n" << log;
+  // roslaunch itself exits 0 either way: the trainer's own exit is in its log.
+  EXPECT_FALSE(linesWith(log, "process has finished cleanly").empty())
+      << "the trainer did not exit with status 0; the log:\n" << log;
+  for (const char* line : {"epoch 1/3", "epoch 2/3", "epoch 3/3"}) {
+    const auto lines = linesWith(log, line);
+    ASSERT_EQ(lines.size(), 1u) << "progress line '" << line << "'; the log:\n" << log;
+    EXPECT_NE(lines[0].find("ETA"), std::string::npos) << lines[0];
+  }
+  EXPECT_TRUE(linesWith(log, "epoch 4/").empty()) << log;
+  const std::string path = world().dir + "/out_batch/model.ckpt";
+  ASSERT_FALSE(linesWith(log, "final checkpoint " + path).empty()) << log;
+  ASSERT_TRUE(fs::exists(path));
+  std::unique_ptr<cemrl::CemrlModel> model;
+  ASSERT_NO_THROW(model = cemrl::CemrlModel::load(path));
+  EXPECT_EQ(model->epoch, 3);
+  EXPECT_EQ(model->env_steps, world().learnable);
+  // Announced before the exit (latched, so a late subscriber has it too).
+  const auto announced = world().batch_checkpoints->withVersion(model->version, kPatience);
+  ASSERT_TRUE(announced) << "the final checkpoint was not announced on /batch/checkpoint";
+  EXPECT_EQ(fs::path(announced->path), fs::path(path));
+}
+
+TEST_F(TrainerBag, BatchWithoutReadableBagsExitsNonZero) {
+  const int status = world().batch_bad->wait(kStartup + 30.0);
+  const std::string log = world().batch_bad->log();
+  EXPECT_EQ(status, 1) << "trainer_node's exit status; its log:\n" << log;
+  EXPECT_FALSE(linesWith(log, "could be read or had transitions on").empty()) << log;
+  EXPECT_FALSE(fs::exists(world().dir + "/out_batch_bad/model.ckpt"));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -321,6 +384,10 @@ int main(int argc, char** argv) {
     world.inflated = world.dir + "/inflated.bag";
     world.missing = world.dir + "/missing.bag";
     world.learnable = writeGoodBag(world.good, env);
+    world.recorded = world.dir + "/recorded.bag";
+    if (writeGoodBag(world.recorded, env, "/transition") != world.learnable) {
+      throw std::runtime_error("the recorded bag differs from the good one");
+    }
     writeBagWithoutTheTopic(world.no_topic, env);
     writeBagWithWrongType(world.wrong_type);
     std::ofstream(world.not_a_bag) << "this is not a bag file\n";
@@ -329,6 +396,7 @@ int main(int argc, char** argv) {
 
     world.mixed_checkpoints = std::make_unique<trainer_test::Checkpoints>(nh, "/mixed/checkpoint");
     world.bad_checkpoints = std::make_unique<trainer_test::Checkpoints>(nh, "/bad/checkpoint");
+    world.batch_checkpoints = std::make_unique<trainer_test::Checkpoints>(nh, "/batch/checkpoint");
     // One update once the good bag is in: both its thresholds are its size.
     const std::string per_update = std::to_string(world.learnable);
     auto launch = [&](const std::string& ns, const std::string& bags) {
@@ -338,7 +406,7 @@ int main(int argc, char** argv) {
                                    "config:=" + world.config,
                                    "out_dir:=" + world.dir + "/out_" + ns,
                                    "transitions_per_update:=" + per_update,
-                                   "min_transitions:=" + per_update},
+                                   "min_transitions:=" + per_update, "epochs:=0"},
           world.dir + "/" + ns + ".log");
     };
     // Commas and spaces both separate bags.
@@ -346,6 +414,20 @@ int main(int argc, char** argv) {
                                       world.truncated);
     world.bad = launch("bad", world.missing + " " + world.no_topic + " " + world.wrong_type + " " +
                                   world.not_a_bag + " " + world.truncated + " " + world.inflated);
+    // The default bag_topic (transition) must find /transition.
+    world.batch = std::make_unique<Launch>(
+        std::vector<std::string>{"roslaunch", "--skip-log-check", "cemrl_ros",
+                                 "train_from_bag.launch", "ns:=batch", "bags:=" + world.recorded,
+                                 "config:=" + world.config, "out_dir:=" + world.dir + "/out_batch",
+                                 "epochs:=3"},
+        world.dir + "/batch.log");
+    world.batch_bad = std::make_unique<Launch>(
+        std::vector<std::string>{"rosrun", "cemrl_ros", "trainer_node", "__name:=trainer",
+                                 "__ns:=/batch_bad", "_config_file:=" + world.config,
+                                 "_out_dir:=" + world.dir + "/out_batch_bad", "_epochs:=2",
+                                 "_bags:=" + world.missing + "," + world.no_topic + "," +
+                                     world.wrong_type + "," + world.truncated},
+        world.dir + "/batch_bad.log");
     g_world = &world;
     rc = RUN_ALL_TESTS();
   } catch (const std::exception& e) {
@@ -354,6 +436,8 @@ int main(int argc, char** argv) {
   g_world = nullptr;
   if (world.mixed) world.mixed->stop();
   if (world.bad) world.bad->stop();
+  if (world.batch) world.batch->stop();
+  if (world.batch_bad) world.batch_bad->stop();
   spinner.stop();
   std::error_code ec;
   if (!world.dir.empty()) fs::remove_all(world.dir, ec);
