@@ -17,6 +17,8 @@ namespace cemrl_ros {
 class GaitNode {
  public:
   GaitNode(ros::NodeHandle nh, const ros::NodeHandle& pnh);
+  // Answers transitions on the global queue until ROS shuts down.
+  void run() { ros::spin(); }
 
  private:
   void onTransition(const Transition::ConstPtr& msg);

@@ -50,6 +50,7 @@
 #include "cemrl_ros/belief_conversions.h"
 #include "cemrl_ros/model_reloader.h"
 
+#include "cemrl_ros/node_counters.h"
 #include "cemrl_ros/node_loop.h"
 
 namespace cemrl_ros {
@@ -87,11 +88,9 @@ class InferenceNode {
   uint32_t episode_ = 0;
 
   // Counters for diagnostics (since start), and latency over the diagnostics period.
-  uint64_t published_ = 0, rejected_ = 0, no_model_ = 0, lost_resets_ = 0;
-  uint64_t diag_rejected_ = 0;  // at the last report
-  std::string last_rejection_;
-  double latency_sum_ = 0.0, latency_max_ = 0.0, latency_max_ever_ = 0.0;
-  uint64_t latency_count_ = 0;
+  uint64_t published_ = 0, no_model_ = 0, lost_resets_ = 0;
+  RejectCounter rejected_;  // transitions
+  LatencyStats latency_;
 
   // Last: destroyed first, so that its thread stops before what it installs into.
   std::unique_ptr<ModelReloader> reloader_;

@@ -5,11 +5,12 @@
 // publishes one Action with that stamp, episode and step, and the same action as effort
 // commands in N m.
 //
-// Pairing: transition and belief may arrive in either order. A transition whose belief
-// has not come within ~belief_timeout is answered anyway, on the last belief of the same
-// episode, or on the prior mean of class 0 when there is none (a reset marker, or no
-// belief yet this episode: the prior is then what the encoder would say). Such answers,
-// and beliefs that come after them (late), are counted in the diagnostics. More than
+// Pairing (BeliefPairing, belief_pairing.h): transition and belief may arrive in either
+// order. A transition whose belief has not come within ~belief_timeout is answered
+// anyway, on the last belief of the same episode, or on the prior mean of class 0 when
+// there is none (a reset marker, or no belief yet this episode: the prior is then what
+// the encoder would say). Such answers, and beliefs that come after them (late), are
+// counted in the diagnostics. More than
 // ~stale_belief_error_ticks such answers in a row (the inference node is down) turn
 // the diagnostics to ERROR, with a ROS_ERROR line every 5 s while it lasts.
 //
@@ -54,7 +55,6 @@
 // Threads: ticks run on the thread that calls run(); checkpoints are read and checked on
 // ModelReloader's thread and swapped in under a lock between two ticks.
 
-#include <deque>
 #include <memory>
 #include <mutex>
 #include <random>
@@ -73,7 +73,9 @@
 #include "cemrl_ros/TaskBelief.h"
 #include "cemrl_ros/Transition.h"
 #include "cemrl_ros/belief_conversions.h"
+#include "cemrl_ros/belief_pairing.h"
 #include "cemrl_ros/model_reloader.h"
+#include "cemrl_ros/node_counters.h"
 
 #include "cemrl_ros/node_loop.h"
 
@@ -86,24 +88,17 @@ class PolicyNode {
   void run(const NodeLoop& loop = NodeLoop());
 
  private:
-  struct Pending {
-    Transition::ConstPtr msg;
-    ros::WallTime received;
-  };
-  struct EarlyBelief {
-    ros::Time stamp;
-    Eigen::VectorXf z;
-  };
+  using Pairing = BeliefPairing<Transition::ConstPtr>;
 
   void onTransition(const Transition::ConstPtr& msg);
   void onBelief(const TaskBelief::ConstPtr& msg);
-  // Answers the transitions whose belief is overdue (fallback belief).
-  void expirePending(const ros::WallTime& now);
-  // Publishes the action (and effort command) for `t` on `z`. Model lock held.
-  // `fresh`: on the transition's own belief (else a fallback, counted as stale).
-  void act(const Transition& t, const Eigen::VectorXf& z, const ros::WallTime& received,
-           bool fresh);
-  void actOnFallback(const Transition& t, const ros::WallTime& received);
+  // The pairing's answer to `t` (on its own belief or a fallback): counted, then act().
+  // Model lock held.
+  void onAnswer(const Transition& t, const Eigen::VectorXf& z, BeliefSource source,
+                double received);
+  // Publishes the action (and effort command) for `t` on `z`; `received` (wall s) for
+  // the latency. Model lock held.
+  void act(const Transition& t, const Eigen::VectorXf& z, double received);
   void install(std::unique_ptr<cemrl::CemrlModel> model, const std::string& path);
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
 
@@ -128,34 +123,26 @@ class PolicyNode {
   std::unique_ptr<cemrl::CemrlModel> model_;
   int obs_dim_ = 0, action_dim_ = 0, num_classes_ = 0, latent_dim_ = 0;
   uint32_t model_version_ = 0;
-  Eigen::VectorXf prior_z_;            // prior mean of class 0
   Eigen::MatrixXf obs_z_;              // (O + D) x 1 policy input
   cemrl::LatentAblation ablation_{cemrl::LatentAblationConfig()};  // on obs_z_'s z
   std::vector<double> effort_limits_;  // N m per actuator; empty: no effort commands
   std::vector<std::string> joint_names_;
 
-  // Pairing state.
-  std::deque<Pending> pending_;             // transitions waiting for their belief
-  std::deque<EarlyBelief> early_;           // beliefs that came before their transition
-  std::deque<ros::Time> answered_without_;  // stamps answered on a fallback
-  bool have_last_z_ = false;
-  uint32_t last_z_episode_ = 0;
-  Eigen::VectorXf last_z_;
+  // Pairing of transitions and beliefs (belief_pairing.h), under model_mutex_.
+  std::unique_ptr<Pairing> pairing_;
   TransitionInput input_;
   Eigen::VectorXf z_;
   Action action_msg_;
   sensor_msgs::JointState effort_msg_;
 
   // Counters for diagnostics (since start); latency over the diagnostics period.
-  uint64_t actions_ = 0, on_last_belief_ = 0, on_prior_ = 0, late_beliefs_ = 0;
-  uint64_t finals_ = 0, rejected_transitions_ = 0, rejected_beliefs_ = 0, no_model_ = 0;
-  uint64_t efforts_ = 0;
-  uint64_t stale_run_ = 0;         // actions in a row without a fresh belief
-  uint64_t period_stale_run_ = 0;  // the longest such run since the last report
-  uint64_t diag_actions_ = 0, diag_fallbacks_ = 0, diag_rejected_ = 0;  // at the last report
-  std::string last_rejection_;
-  double latency_sum_ = 0.0, latency_max_ = 0.0;
-  uint64_t latency_count_ = 0;
+  uint64_t actions_ = 0, on_last_belief_ = 0, on_prior_ = 0;
+  uint64_t finals_ = 0, no_model_ = 0, efforts_ = 0;
+  RejectCounter rejected_transitions_, rejected_beliefs_;
+  const RejectCounter* last_rejected_ = nullptr;  // the one that refused last
+  uint64_t period_stale_run_ = 0;  // the longest run without a fresh belief this period
+  uint64_t diag_actions_ = 0, diag_fallbacks_ = 0;  // at the last report
+  LatencyStats latency_;
 
   // Last: destroyed first, so that its thread stops before what it installs into.
   std::unique_ptr<ModelReloader> reloader_;

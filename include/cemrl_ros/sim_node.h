@@ -17,6 +17,7 @@
 #include "cemrl_ros/SetTask.h"
 #include "cemrl_ros/Transition.h"
 
+#include "cemrl_ros/node_counters.h"
 #include "cemrl_ros/node_loop.h"
 
 namespace cemrl_ros {
@@ -96,7 +97,8 @@ class SimNode {
 
   // Counters for diagnostics (since start).
   uint64_t steps_ = 0, episodes_ = 0, diverged_ = 0;
-  uint64_t timeouts_ = 0, late_ = 0, invalid_ = 0, clipped_ = 0;
+  uint64_t timeouts_ = 0, late_ = 0, clipped_ = 0;
+  RejectCounter invalid_;  // invalid actions
   uint64_t diag_steps_ = 0;
   double diag_sim_time_ = 0.0;
   ros::WallTime diag_wall_;

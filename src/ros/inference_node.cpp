@@ -101,13 +101,11 @@ void InferenceNode::onTransition(const Transition::ConstPtr& msg) {
   }
   std::string reason;
   if (!transitionFromMsg(*msg, obs_dim_, action_dim_, input_, reason)) {
-    ++rejected_;
-    last_rejection_ = reason;
-    ROS_WARN_THROTTLE(5.0,
-                      "inference: rejected transition (episode %u step %u): %s; %lu "
-                      "rejected so far",
-                      msg->episode, msg->step, reason.c_str(),
-                      static_cast<unsigned long>(rejected_));
+    if (rejected_.reject(reason, start.toSec())) {
+      ROS_WARN("inference: rejected transition (episode %u step %u): %s; %lu rejected so far",
+               msg->episode, msg->step, reason.c_str(),
+               static_cast<unsigned long>(rejected_.total()));
+    }
     return;
   }
   if (msg->reset) {
@@ -138,17 +136,12 @@ void InferenceNode::onTransition(const Transition::ConstPtr& msg) {
   belief_pub_.publish(belief_msg_);
   ++published_;
 
-  const double latency = (ros::WallTime::now() - start).toSec();
-  latency_sum_ += latency;
-  ++latency_count_;
-  latency_max_ = std::max(latency_max_, latency);
-  latency_max_ever_ = std::max(latency_max_ever_, latency);
+  latency_.add((ros::WallTime::now() - start).toSec());
 }
 
 void InferenceNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   // Levels from this period's counts, so that a fault shows while it lasts.
-  const uint64_t period_rejected = rejected_ - diag_rejected_;
-  diag_rejected_ = rejected_;
+  const uint64_t period_rejected = rejected_.takePeriod();
   if (!reloader_->haveModel()) {
     stat.summary(diagnostic_msgs::DiagnosticStatus::WARN,
                  "no checkpoint loaded: publishing no beliefs");
@@ -160,18 +153,16 @@ void InferenceNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) 
     stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "inferring");
   }
   stat.add("beliefs published", published_);
-  stat.add("transitions rejected", rejected_);
-  stat.add("last rejection", last_rejection_.empty() ? std::string("(none)") : last_rejection_);
+  stat.add("transitions rejected", rejected_.total());
+  stat.add("last rejection", rejected_.last());
   stat.add("transitions without a model", no_model_);
   stat.add("episodes without a reset marker", lost_resets_);
   reloader_->addDiagnostics(stat);
   // Per-tick latency (message in -> belief out) over this diagnostics period.
-  stat.add("tick latency mean (ms)",
-           latency_count_ > 0 ? 1e3 * latency_sum_ / static_cast<double>(latency_count_) : 0.0);
-  stat.add("tick latency max (ms)", 1e3 * latency_max_);
-  stat.add("tick latency max since start (ms)", 1e3 * latency_max_ever_);
-  latency_sum_ = latency_max_ = 0.0;
-  latency_count_ = 0;
+  stat.add("tick latency mean (ms)", latency_.meanMs());
+  stat.add("tick latency max (ms)", latency_.maxMs());
+  stat.add("tick latency max since start (ms)", latency_.maxEverMs());
+  latency_.startPeriod();
 }
 
 }  // namespace cemrl_ros

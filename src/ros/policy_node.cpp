@@ -10,17 +10,7 @@
 namespace cemrl_ros {
 
 namespace {
-// Bounds on the pairing buffers: a few ticks' worth is all that lockstep or real time
-// ever needs; more only means a peer has gone quiet.
-constexpr size_t kMaxPending = 64;
-constexpr size_t kMaxEarly = 64;
-constexpr size_t kMaxAnsweredWithout = 64;
-
-template <typename T>
-void pushBounded(std::deque<T>& q, T value, size_t max) {
-  q.push_back(std::move(value));
-  while (q.size() > max) q.pop_front();
-}
+double wallNow() { return ros::WallTime::now().toSec(); }
 }  // namespace
 
 // diagnostics_ is named after the private namespace: inside a nodelet manager
@@ -36,6 +26,11 @@ PolicyNode::PolicyNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh)
     throw std::invalid_argument("~stale_belief_error_ticks must be >= 1 (actions in a row)");
   }
   rng_.seed(static_cast<uint64_t>(seed));
+  pairing_ = std::make_unique<Pairing>(
+      belief_timeout_, [this](const Transition::ConstPtr& t, const Eigen::VectorXf& z,
+                              BeliefSource source, double received) {
+        onAnswer(*t, z, source, received);
+      });
   ablation_mode_ = pnh_.param<std::string>("ablation", "checkpoint");
   ablation_param_.seed = static_cast<uint64_t>(seed);
   if (ablation_mode_ == "noise") {
@@ -94,13 +89,13 @@ void PolicyNode::run(const NodeLoop& loop) {
     double wait = 0.1;
     {
       std::lock_guard<std::mutex> lock(model_mutex_);
-      if (!pending_.empty()) {
-        const ros::WallTime due = pending_.front().received + ros::WallDuration(belief_timeout_);
-        wait = std::clamp((due - ros::WallTime::now()).toSec(), 0.0, 0.1);
-      }
+      if (const auto due = pairing_->nextDue()) wait = std::clamp(*due - wallNow(), 0.0, 0.1);
     }
     queue_.callAvailable(ros::WallDuration(wait));
-    expirePending(ros::WallTime::now());
+    {
+      std::lock_guard<std::mutex> lock(model_mutex_);
+      pairing_->expire(wallNow());
+    }
     diagnostics_.update();
   }
 }
@@ -166,7 +161,7 @@ void PolicyNode::install(std::unique_ptr<cemrl::CemrlModel> model, const std::st
     num_classes_ = K;
     latent_dim_ = D;
     model_version_ = model_->version;
-    prior_z_ = prior_z;
+    pairing_->setPrior(prior_z);
     obs_z_.resize(obs + D, 1);
     ablation_ = cemrl::LatentAblation(ablation);
     joint_names_ = names;
@@ -178,7 +173,7 @@ void PolicyNode::install(std::unique_ptr<cemrl::CemrlModel> model, const std::st
 }
 
 void PolicyNode::onTransition(const Transition::ConstPtr& msg) {
-  const ros::WallTime received = ros::WallTime::now();
+  const double received = wallNow();
   std::lock_guard<std::mutex> lock(model_mutex_);
   if (!model_) {
     ++no_model_;
@@ -190,36 +185,18 @@ void PolicyNode::onTransition(const Transition::ConstPtr& msg) {
   }
   std::string reason;
   if (!transitionFromMsg(*msg, obs_dim_, action_dim_, input_, reason)) {
-    ++rejected_transitions_;
-    last_rejection_ = "transition: " + reason;
-    ROS_WARN_THROTTLE(5.0,
-                      "policy: rejected transition (episode %u step %u): %s; %lu rejected "
-                      "so far",
-                      msg->episode, msg->step, reason.c_str(),
-                      static_cast<unsigned long>(rejected_transitions_));
+    last_rejected_ = &rejected_transitions_;
+    if (rejected_transitions_.reject("transition: " + reason, received)) {
+      ROS_WARN("policy: rejected transition (episode %u step %u): %s; %lu rejected so far",
+               msg->episode, msg->step, reason.c_str(),
+               static_cast<unsigned long>(rejected_transitions_.total()));
+    }
     return;
   }
-  const auto early = std::find_if(early_.begin(), early_.end(), [&](const EarlyBelief& b) {
-    return b.stamp == msg->header.stamp;
-  });
-  if (msg->done || msg->truncated) {
-    // Nothing follows the episode's last state, so nothing waits for an answer.
-    ++finals_;
-    if (early != early_.end()) early_.erase(early);
-    return;
-  }
-  if (early != early_.end()) {
-    const Eigen::VectorXf z = early->z;
-    early_.erase(early);
-    act(*msg, z, received, true);
-    return;
-  }
-  if (pending_.size() >= kMaxPending) {
-    // Can only happen when beliefs stopped and run() has not caught up.
-    actOnFallback(*pending_.front().msg, pending_.front().received);
-    pending_.pop_front();
-  }
-  pending_.push_back({msg, received});
+  const PairingKey key{msg->header.stamp.toNSec(), msg->episode, static_cast<bool>(msg->reset),
+                       msg->done || msg->truncated};
+  // Nothing follows an episode's last state, so nothing waits for an answer.
+  if (!pairing_->onTransition(msg, key, received)) ++finals_;
 }
 
 void PolicyNode::onBelief(const TaskBelief::ConstPtr& msg) {
@@ -227,75 +204,41 @@ void PolicyNode::onBelief(const TaskBelief::ConstPtr& msg) {
   if (!model_) return;  // counted with the transitions
   std::string reason;
   if (!beliefFromMsg(*msg, num_classes_, latent_dim_, z_, reason)) {
-    ++rejected_beliefs_;
-    last_rejection_ = "belief: " + reason;
+    last_rejected_ = &rejected_beliefs_;
+    if (rejected_beliefs_.reject("belief: " + reason, wallNow())) {
+      ROS_WARN("policy: rejected belief (episode %u step %u): %s; %lu rejected so far",
+               msg->episode, msg->step, reason.c_str(),
+               static_cast<unsigned long>(rejected_beliefs_.total()));
+    }
+    return;
+  }
+  pairing_->onBelief(msg->header.stamp.toNSec(), msg->episode, z_);
+}
+
+void PolicyNode::onAnswer(const Transition& t, const Eigen::VectorXf& z, BeliefSource source,
+                          double received) {
+  if (source != BeliefSource::Own) {
+    const bool last = source == BeliefSource::LastBelief;
+    ++(last ? on_last_belief_ : on_prior_);
     ROS_WARN_THROTTLE(5.0,
-                      "policy: rejected belief (episode %u step %u): %s; %lu rejected so "
-                      "far",
-                      msg->episode, msg->step, reason.c_str(),
-                      static_cast<unsigned long>(rejected_beliefs_));
-    return;
+                      "policy: no belief for episode %u step %u within %.3f s: acting on "
+                      "the %s",
+                      t.episode, t.step, belief_timeout_, last ? "last belief" : "prior (class 0)");
   }
-  have_last_z_ = true;
-  last_z_episode_ = msg->episode;
-  last_z_ = z_;
-  const auto pending = std::find_if(pending_.begin(), pending_.end(), [&](const Pending& p) {
-    return p.msg->header.stamp == msg->header.stamp;
-  });
-  if (pending != pending_.end()) {
-    const Pending p = *pending;
-    pending_.erase(pending);
-    act(*p.msg, z_, p.received, true);
-    return;
-  }
-  if (std::find(answered_without_.begin(), answered_without_.end(), msg->header.stamp) !=
-      answered_without_.end()) {
-    ++late_beliefs_;
-    return;
-  }
-  pushBounded(early_, EarlyBelief{msg->header.stamp, z_}, kMaxEarly);
-}
-
-void PolicyNode::expirePending(const ros::WallTime& now) {
-  std::lock_guard<std::mutex> lock(model_mutex_);
-  const ros::WallDuration timeout(belief_timeout_);
-  while (!pending_.empty() && now - pending_.front().received >= timeout) {
-    const Pending p = pending_.front();
-    pending_.pop_front();
-    actOnFallback(*p.msg, p.received);
-  }
-}
-
-void PolicyNode::actOnFallback(const Transition& t, const ros::WallTime& received) {
-  pushBounded(answered_without_, t.header.stamp, kMaxAnsweredWithout);
-  // At a reset marker the context is empty, so the prior is exactly the belief that
-  // did not come; a belief from another episode would be wrong.
-  const bool last = !t.reset && have_last_z_ && last_z_episode_ == t.episode;
-  ROS_WARN_THROTTLE(5.0,
-                    "policy: no belief for episode %u step %u within %.3f s: acting on "
-                    "the %s",
-                    t.episode, t.step, belief_timeout_, last ? "last belief" : "prior (class 0)");
-  if (last) {
-    ++on_last_belief_;
-    act(t, last_z_, received, false);
-  } else {
-    ++on_prior_;
-    act(t, prior_z_, received, false);
-  }
-  if (stale_run_ > static_cast<uint64_t>(stale_error_ticks_)) {
+  const uint64_t stale_run = pairing_->staleRun();
+  period_stale_run_ = std::max(period_stale_run_, stale_run);
+  if (stale_run > static_cast<uint64_t>(stale_error_ticks_)) {
     // A dead inference node leaves the robot on a task code that adapts to nothing:
     // worse than a late belief, and it does not end by itself.
     ROS_ERROR_THROTTLE(5.0,
                        "policy: %lu actions in a row without a fresh belief (limit %d): is "
                        "inference_node running and publishing on belief?",
-                       static_cast<unsigned long>(stale_run_), stale_error_ticks_);
+                       static_cast<unsigned long>(stale_run), stale_error_ticks_);
   }
+  act(t, z, received);
 }
 
-void PolicyNode::act(const Transition& t, const Eigen::VectorXf& z, const ros::WallTime& received,
-                     bool fresh) {
-  stale_run_ = fresh ? 0 : stale_run_ + 1;
-  period_stale_run_ = std::max(period_stale_run_, stale_run_);
+void PolicyNode::act(const Transition& t, const Eigen::VectorXf& z, double received) {
   for (int i = 0; i < obs_dim_; ++i) obs_z_(i, 0) = static_cast<float>(t.next_state[i]);
   obs_z_.block(obs_dim_, 0, latent_dim_, 1) = z;
   ablation_.apply(obs_z_.block(obs_dim_, 0, latent_dim_, 1));
@@ -319,10 +262,7 @@ void PolicyNode::act(const Transition& t, const Eigen::VectorXf& z, const ros::W
     ++efforts_;
   }
 
-  const double latency = (ros::WallTime::now() - received).toSec();
-  latency_sum_ += latency;
-  ++latency_count_;
-  latency_max_ = std::max(latency_max_, latency);
+  latency_.add(wallNow() - received);
 }
 
 void PolicyNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
@@ -330,17 +270,15 @@ void PolicyNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   // Levels from this period's counts: a cumulative ratio would hide an outage that
   // begins after a long good run.
   const uint64_t fallbacks = on_last_belief_ + on_prior_;
-  const uint64_t rejected = rejected_transitions_ + rejected_beliefs_;
   const uint64_t period_actions = actions_ - diag_actions_;
   const uint64_t period_fallbacks = fallbacks - diag_fallbacks_;
-  const uint64_t period_rejected = rejected - diag_rejected_;
+  const uint64_t period_rejected = rejected_transitions_.takePeriod() + rejected_beliefs_.takePeriod();
   diag_actions_ = actions_;
   diag_fallbacks_ = fallbacks;
-  diag_rejected_ = rejected;
   // The longest run of this period, so that an outage that ended between two reports
   // is still seen at ERROR once.
   const uint64_t stale_run = period_stale_run_;
-  period_stale_run_ = stale_run_;
+  period_stale_run_ = pairing_->staleRun();
   if (!model_) {
     stat.summary(diagnostic_msgs::DiagnosticStatus::WARN,
                  "no checkpoint loaded: publishing no actions");
@@ -348,7 +286,8 @@ void PolicyNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
     stat.summaryf(diagnostic_msgs::DiagnosticStatus::ERROR,
                   "%s on a stale or prior belief for %lu actions in a row (limit %d): no "
                   "beliefs from inference",
-                  stale_run_ > 0 ? "acting" : "acted", static_cast<unsigned long>(stale_run),
+                  pairing_->staleRun() > 0 ? "acting" : "acted",
+                  static_cast<unsigned long>(stale_run),
                   stale_error_ticks_);
   } else if (period_fallbacks > 0) {
     stat.summaryf(diagnostic_msgs::DiagnosticStatus::WARN,
@@ -368,22 +307,20 @@ void PolicyNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   stat.add("actions published", actions_);
   stat.add("actions on the last belief (stale or missing)", on_last_belief_);
   stat.add("actions on the prior (no belief)", on_prior_);
-  stat.add("actions in a row without a fresh belief", stale_run_);
-  stat.add("late beliefs", late_beliefs_);
+  stat.add("actions in a row without a fresh belief", pairing_->staleRun());
+  stat.add("late beliefs", pairing_->lateBeliefs());
   stat.add("final transitions (not answered)", finals_);
-  stat.add("transitions rejected", rejected_transitions_);
-  stat.add("beliefs rejected", rejected_beliefs_);
-  stat.add("last rejection", last_rejection_.empty() ? std::string("(none)") : last_rejection_);
+  stat.add("transitions rejected", rejected_transitions_.total());
+  stat.add("beliefs rejected", rejected_beliefs_.total());
+  stat.add("last rejection", last_rejected_ ? last_rejected_->last() : std::string("(none)"));
   stat.add("transitions without a model", no_model_);
   stat.add("effort commands published", efforts_);
   stat.add("effort commands",
            effort_limits_.empty() ? "off (no robot_description or limits)" : "on");
   reloader_->addDiagnostics(stat);
-  stat.add("latency mean (ms)",
-           latency_count_ > 0 ? 1e3 * latency_sum_ / static_cast<double>(latency_count_) : 0.0);
-  stat.add("latency max (ms)", 1e3 * latency_max_);
-  latency_sum_ = latency_max_ = 0.0;
-  latency_count_ = 0;
+  stat.add("latency mean (ms)", latency_.meanMs());
+  stat.add("latency max (ms)", latency_.maxMs());
+  latency_.startPeriod();
 }
 
 }  // namespace cemrl_ros

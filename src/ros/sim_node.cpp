@@ -272,9 +272,10 @@ void SimNode::onAction(const Action::ConstPtr& msg) {
   Eigen::VectorXd action;
   std::string reason;
   if (!actionFromMsg(*msg, env_->actionDim(), action, reason)) {
-    ++invalid_;
-    ROS_WARN_THROTTLE(5.0, "sim: rejected action (%s); %lu rejected so far", reason.c_str(),
-                      static_cast<unsigned long>(invalid_));
+    if (invalid_.reject(reason, ros::WallTime::now().toSec())) {
+      ROS_WARN("sim: rejected action (%s); %lu rejected so far", reason.c_str(),
+               static_cast<unsigned long>(invalid_.total()));
+    }
     return;
   }
   if (mode_ == Mode::Lockstep) {
@@ -369,7 +370,8 @@ void SimNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   } else if (mode_ == Mode::RealTime && rate < 0.8 * rate_) {
     stat.summaryf(diagnostic_msgs::DiagnosticStatus::WARN, "stepping at %.1f Hz, below %.1f Hz",
                   rate, rate_);
-  } else if (timeouts_ + invalid_ > 0 && rate > 0 && (timeouts_ + invalid_) * 10 > steps_) {
+  } else if (timeouts_ + invalid_.total() > 0 && rate > 0 &&
+             (timeouts_ + invalid_.total()) * 10 > steps_) {
     stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "many missing or invalid actions");
   } else {
     stat.summaryf(diagnostic_msgs::DiagnosticStatus::OK, "stepping at %.1f Hz", rate);
@@ -382,7 +384,8 @@ void SimNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   stat.add("diverged episodes", diverged_);
   stat.add("missing actions (timeout / stale)", timeouts_);
   stat.add("late actions", late_);
-  stat.add("invalid actions (rejected)", invalid_);
+  stat.add("invalid actions (rejected)", invalid_.total());
+  stat.add("last rejection", invalid_.last());
   stat.add("clipped action entries", clipped_);
   stat.add("task", env_->currentTask().describe());
 }
