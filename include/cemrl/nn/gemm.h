@@ -13,6 +13,9 @@ namespace cemrl::nn {
 // bigger product comes, so a training step at constant shapes does not touch the heap.
 // Small products and matrix-vector products go through Eigen as usual (no heap there).
 // One product runs on the calling thread (threads split work above it: TaskPair).
+// gemm<float> on a thread whose gemmPrecision() is Precision::Bf16 (gemm_bf16.h) rounds
+// every product's operands to bf16 and accumulates in fp32 (nn::gemmBf16); the default,
+// Fp32, is the path described above, unchanged.
 template <typename Scalar>
 void gemm(Matrix<Scalar>& c, const ConstRef<Scalar>& a, bool transpose_a,
           const ConstRef<Scalar>& b, bool transpose_b, bool accumulate);

@@ -2,6 +2,7 @@
 
 #include <type_traits>
 
+#include "cemrl/nn/gemm_bf16.h"
 #include "cemrl/nn/packing_scratch.h"
 #include "cemrl/nn/sgemm_blocked.h"
 #include "cemrl/nn/shape_check.h"
@@ -55,6 +56,15 @@ void gemm(Matrix<Scalar>& c, const ConstRef<Scalar>& a, bool transpose_a,
   if (k != kb || c.rows() != m || c.cols() != n)
     throwShape("gemm", "cannot multiply " + shapeString(m, k) + " by " + shapeString(kb, n) +
                            " into " + shapeString(c.rows(), c.cols()));
+  if constexpr (std::is_same_v<Scalar, float>) {
+    // Every float product, small ones included, so that a network's arithmetic does not
+    // change with the batch size.
+    if (gemmPrecision() == Precision::Bf16) {
+      gemmBf16(m, n, k, a.data(), a.outerStride(), transpose_a, b.data(), b.outerStride(),
+               transpose_b, c.data(), c.outerStride(), accumulate);
+      return;
+    }
+  }
   if (eigenDirect(m, n, k)) {
     if (!transpose_a && !transpose_b) eigenProduct(c, a, b, accumulate);
     else if (transpose_a && !transpose_b) eigenProduct(c, a.transpose(), b, accumulate);
@@ -83,6 +93,11 @@ void gemmColumnsAsIn(Matrix<Scalar>& c, const ConstRef<Scalar>& a, const ConstRe
                      Index reference_cols) {
   const Index m = a.rows(), k = a.cols(), n = b.cols();
   if constexpr (std::is_same_v<Scalar, float>) {
+    // The bf16 kernel's columns never depend on the others (gemm_bf16.h): gemm is exact.
+    if (gemmPrecision() == Precision::Bf16) {
+      gemm<Scalar>(c, a, false, b, false, false);
+      return;
+    }
     // gemm's routing for the reference shape (it sends one column to Eigen's gemv).
     if (n > 0 && !eigenDirect(m, reference_cols, k) &&
         sgemmKernelPays(m, reference_cols, k, false, false)) {

@@ -1,0 +1,336 @@
+#include "cemrl/nn/gemm_bf16.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+
+#if defined(__GNUC__) && defined(__x86_64__)
+#define CEMRL_BF16_X86 1
+#include <immintrin.h>
+
+#include "cemrl/nn/sgemm_blocking.h"
+// The hardware kernel's functions only: the rest of the build keeps its own -m flags and
+// runs on CPUs without these instructions, which reach this code only after
+// haveBf16Hardware() said yes.
+#define CEMRL_BF16_TARGET __attribute__((target("avx512bf16,avx512f,avx512bw,avx512vl")))
+#endif
+
+namespace cemrl::nn {
+namespace {
+
+thread_local Precision t_precision = Precision::Fp32;
+
+std::uint32_t bitsOf(float x) {
+  std::uint32_t u;
+  std::memcpy(&u, &x, sizeof u);
+  return u;
+}
+
+float fromBits(std::uint32_t u) {
+  float x;
+  std::memcpy(&x, &u, sizeof x);
+  return x;
+}
+
+// Per-thread buffers, grown only for a larger product, so a training step at constant
+// shapes does not touch the heap. Floats because the packed bf16 pairs are moved as
+// 32-bit patterns (never as values: a float copy keeps the bits).
+float* scratch(int which, Index size) {
+  thread_local Vector<float> buffers[3];
+  Vector<float>& v = buffers[which];
+  if (v.size() < size) v.resize(size);
+  return v.data();
+}
+
+void zeroColumns(Index m, Index n, float* c, Index ldc) {
+  for (Index j = 0; j < n; ++j) std::fill(c + j * ldc, c + j * ldc + m, 0.0f);
+}
+
+// ------------------------------------------------------------------ emulation
+
+// vdpbf16ps's "FTZ out": a denormal result becomes a zero of its sign.
+inline float flushDenormal(float x) {
+  std::uint32_t u = bitsOf(x);
+  if ((u & 0x7f800000u) == 0) u &= 0x80000000u;
+  return fromBits(u);
+}
+
+// The hardware's arithmetic (gemm_bf16.h) on plain floats: per depth block, op(A) and
+// op(B) rounded to bf16 (depth padded with +0 to even, rows with +0 to a multiple of
+// kRows), each column summed pair by pair from +0, the odd depth of a pair first, then
+// added to C. kRows lanes at a time with a constant trip count: the form that GCC's
+// default -O2 vectoriser takes (it left a loop over m scalar, 8x slower).
+constexpr Index kRows = 16;
+
+void emulatedProduct(Index m, Index n, Index k, const float* a, Index lda, bool transpose_a,
+                     const float* b, Index ldb, bool transpose_b, float* c, Index ldc,
+                     bool accumulate) {
+  const Index mp = (m + kRows - 1) / kRows * kRows;
+  const Index kce_max = (std::min(k, kBf16DepthBlock) + 1) / 2 * 2;
+  float* ab = scratch(0, mp * kce_max);  // op(A) block, depth-major: ab[p * mp + i]
+  float* bb = scratch(1, n * kce_max);   // op(B) block, column-major: bb[j * kce + p]
+  for (Index p0 = 0; p0 < k; p0 += kBf16DepthBlock) {
+    const Index kc = std::min(kBf16DepthBlock, k - p0);
+    const Index kce = (kc + 1) / 2 * 2;
+    for (Index p = 0; p < kce; ++p) {
+      float* row = ab + p * mp;
+      std::fill(row, row + mp, 0.0f);
+      if (p == kc) continue;
+      if (transpose_a) {
+        for (Index i = 0; i < m; ++i) row[i] = roundToBf16(a[(p0 + p) + i * lda]);
+      } else {
+        for (Index i = 0; i < m; ++i) row[i] = roundToBf16(a[i + (p0 + p) * lda]);
+      }
+    }
+    for (Index j = 0; j < n; ++j) {
+      float* col = bb + j * kce;
+      for (Index p = 0; p < kc; ++p)
+        col[p] = roundToBf16(transpose_b ? b[j + (p0 + p) * ldb] : b[(p0 + p) + j * ldb]);
+      if (kce > kc) col[kc] = 0.0f;
+    }
+    const bool overwrite = !accumulate && p0 == 0;
+    for (Index j = 0; j < n; ++j) {
+      const float* col = bb + j * kce;
+      float* cj = c + j * ldc;
+      for (Index r0 = 0; r0 < m; r0 += kRows) {
+        float acc[kRows] = {};
+        for (Index q = 0; q < kce; q += 2) {
+          const float b_odd = col[q + 1], b_even = col[q];
+          const float* a_odd = ab + (q + 1) * mp + r0;
+          const float* a_even = ab + q * mp + r0;
+          for (Index l = 0; l < kRows; ++l) {
+            const float t = flushDenormal(std::fma(a_odd[l], b_odd, acc[l]));
+            acc[l] = flushDenormal(std::fma(a_even[l], b_even, t));
+          }
+        }
+        const Index rows = std::min(kRows, m - r0);
+        for (Index l = 0; l < rows; ++l) cj[r0 + l] = overwrite ? acc[l] : cj[r0 + l] + acc[l];
+      }
+    }
+  }
+}
+
+// ------------------------------------------------------------------ hardware kernel
+
+#if defined(CEMRL_BF16_X86)
+
+// 32 x 12 register tile as our fp32 AVX-512 kernel: two 16-lane accumulators per column,
+// 24 of the 32 registers, each vdpbf16ps doing 16 lanes x 2 depths. A panels hold, per
+// depth pair, 32 rows of (bf16 at 2q, bf16 at 2q+1) dwords; B panels 12 such dwords,
+// which the micro-kernel broadcasts straight from memory.
+constexpr Index kMr = 32;
+constexpr Index kNr = 12;
+constexpr Index kKc = kBf16DepthBlock;  // B micro-panel 12 x 128 dwords = 6 KiB (L1)
+constexpr Index kMc = 128;              // A block 128 x 128 dwords = 64 KiB (L2)
+constexpr Index kNc = 2040;             // B block, a multiple of kNr
+
+CEMRL_BF16_TARGET inline __mmask16 laneMask(Index n) {
+  return n >= 16 ? __mmask16(0xFFFF) : n <= 0 ? __mmask16(0) : __mmask16((1u << n) - 1u);
+}
+
+// Word 2i from word i of `words` (the even depth), word 2i+1 from word 16+i (the odd).
+alignas(64) constexpr std::uint16_t kInterleave[32] = {
+    0, 16, 1, 17, 2,  18, 3,  19, 4,  20, 5,  21, 6,  22, 7,  23,
+    8, 24, 9, 25, 10, 26, 11, 27, 12, 28, 13, 29, 14, 30, 15, 31};
+
+// Panels of W lanes (rows of op(A), columns of op(B)) whose lanes are contiguous: lane i,
+// depth p at base[i + p * ld]. Two depths convert in one instruction, then interleave
+// into pairs. Lanes past `count` and an odd depth's pad are +0.
+template <Index W>
+CEMRL_BF16_TARGET void packLanes(const float* base, Index ld, Index count, Index kc,
+                                 float* dst) {
+  constexpr Index kVectors = (W + 15) / 16;
+  const Index kc2 = (kc + 1) / 2;
+  const __m512i interleave = _mm512_load_si512(kInterleave);
+  for (Index l0 = 0; l0 < count; l0 += W) {
+    const Index lanes = std::min(W, count - l0);
+    float* panel = dst + l0 * kc2;
+    __mmask16 in[kVectors], out[kVectors];
+    for (Index v = 0; v < kVectors; ++v) {
+      in[v] = laneMask(lanes - 16 * v);
+      out[v] = laneMask(W - 16 * v);
+    }
+    for (Index q = 0; q < kc2; ++q) {
+      const float* even = base + l0 + 2 * q * ld;
+      const bool has_odd = 2 * q + 1 < kc;
+      for (Index v = 0; v < kVectors; ++v) {
+        const __m512 e = _mm512_maskz_loadu_ps(in[v], even + 16 * v);
+        const __m512 o = has_odd ? _mm512_maskz_loadu_ps(in[v], even + ld + 16 * v)
+                                 : _mm512_setzero_ps();
+        const __m512i words = (__m512i)_mm512_cvtne2ps_pbh(o, e);
+        _mm512_mask_storeu_epi32(panel + q * W + 16 * v, out[v],
+                                 _mm512_permutexvar_epi16(interleave, words));
+      }
+    }
+  }
+}
+
+// Panels of W lanes whose depths are contiguous: lane i, depth p at base[p + i * ld]
+// (B of a forward product, A^T of an input gradient). Each lane's depths convert in
+// order, which is already the pair layout, into `tmp` (W x kc2 dwords); then the 32-bit
+// transpose of the fp32 kernel (SSE 4 x 4) puts them lane-fastest.
+template <Index W>
+CEMRL_BF16_TARGET void packDepth(const float* base, Index ld, Index count, Index kc,
+                                 float* dst, float* tmp) {
+  const Index kc2 = (kc + 1) / 2;
+  for (Index l0 = 0; l0 < count; l0 += W) {
+    const Index lanes = std::min(W, count - l0);
+    for (Index i = 0; i < lanes; ++i) {
+      const float* src = base + (l0 + i) * ld;
+      float* row = tmp + i * kc2;
+      for (Index p = 0; p < kc; p += 32) {
+        const Index left = kc - p;
+        const __m512 lo = _mm512_maskz_loadu_ps(laneMask(left), src + p);
+        const __m512 hi = _mm512_maskz_loadu_ps(laneMask(left - 16), src + p + 16);
+        const __m512i words = (__m512i)_mm512_cvtne2ps_pbh(hi, lo);
+        _mm512_mask_storeu_epi32(row + p / 2, laneMask(kc2 - p / 2), words);
+      }
+    }
+    sgemm::packStrided<W>(tmp, kc2, lanes, kc2, dst + l0 * kc2);
+  }
+}
+
+// C tile (rows x cols valid) += A panel (kc2 pairs x kMr) * B panel (kc2 pairs x kNr), or
+// = with overwrite (C then not read).
+CEMRL_BF16_TARGET void micro(Index kc2, const float* ap, const float* bp, float* c, Index ldc,
+                             Index rows, Index cols, bool overwrite) {
+  __m512 lo[kNr], hi[kNr];
+#pragma GCC unroll 12
+  for (int j = 0; j < kNr; ++j) lo[j] = hi[j] = _mm512_setzero_ps();
+  for (Index q = 0; q < kc2; ++q) {
+    const __m512bh a0 = (__m512bh)_mm512_loadu_si512(ap);
+    const __m512bh a1 = (__m512bh)_mm512_loadu_si512(ap + 16);
+#pragma GCC unroll 12
+    for (int j = 0; j < kNr; ++j) {
+      const __m512bh bj = (__m512bh)_mm512_castps_si512(_mm512_set1_ps(bp[j]));
+      lo[j] = _mm512_dpbf16_ps(lo[j], a0, bj);
+      hi[j] = _mm512_dpbf16_ps(hi[j], a1, bj);
+    }
+    ap += kMr;
+    bp += kNr;
+  }
+  const __mmask16 m0 = laneMask(rows), m1 = laneMask(rows - 16);
+  // Constant indices (unrolled): a runtime index into lo/hi would keep them in memory.
+#pragma GCC unroll 12
+  for (int j = 0; j < kNr; ++j) {
+    if (j >= cols) break;
+    float* cj = c + j * ldc;
+    if (overwrite) {
+      _mm512_mask_storeu_ps(cj, m0, lo[j]);
+      if (m1) _mm512_mask_storeu_ps(cj + 16, m1, hi[j]);
+    } else if (rows == kMr) {
+      _mm512_storeu_ps(cj, _mm512_add_ps(_mm512_loadu_ps(cj), lo[j]));
+      _mm512_storeu_ps(cj + 16, _mm512_add_ps(_mm512_loadu_ps(cj + 16), hi[j]));
+    } else {
+      _mm512_mask_storeu_ps(cj, m0, _mm512_add_ps(_mm512_maskz_loadu_ps(m0, cj), lo[j]));
+      if (m1) {
+        _mm512_mask_storeu_ps(cj + 16, m1,
+                              _mm512_add_ps(_mm512_maskz_loadu_ps(m1, cj + 16), hi[j]));
+      }
+    }
+  }
+}
+
+// Blocked as our fp32 kernel (BLIS order): B block (kNc x kKc) packed once per depth
+// block, A blocks (kMc x kKc) under it, a B micro-panel held in L1 across the A panels.
+CEMRL_BF16_TARGET void hardwareProduct(Index m, Index n, Index k, const float* a, Index lda,
+                                       bool transpose_a, const float* b, Index ldb,
+                                       bool transpose_b, float* c, Index ldc,
+                                       bool accumulate) {
+  const Index kc2_max = (std::min(k, kKc) + 1) / 2;
+  const Index mc_max = (std::min(m, kMc) + kMr - 1) / kMr * kMr;
+  const Index nc_max = (std::min(n, kNc) + kNr - 1) / kNr * kNr;
+  float* block_a = scratch(0, mc_max * kc2_max);
+  float* block_b = scratch(1, nc_max * kc2_max);
+  float* tmp = scratch(2, kMr * kc2_max);
+  for (Index j0 = 0; j0 < n; j0 += kNc) {
+    const Index nc = std::min(kNc, n - j0);
+    for (Index p0 = 0; p0 < k; p0 += kKc) {
+      const Index kc = std::min(kKc, k - p0);
+      const Index kc2 = (kc + 1) / 2;
+      if (transpose_b) packLanes<kNr>(b + j0 + p0 * ldb, ldb, nc, kc, block_b);
+      else packDepth<kNr>(b + p0 + j0 * ldb, ldb, nc, kc, block_b, tmp);
+      for (Index i0 = 0; i0 < m; i0 += kMc) {
+        const Index mc = std::min(kMc, m - i0);
+        if (transpose_a) packDepth<kMr>(a + p0 + i0 * lda, lda, mc, kc, block_a, tmp);
+        else packLanes<kMr>(a + i0 + p0 * lda, lda, mc, kc, block_a);
+        for (Index c0 = 0; c0 < nc; c0 += kNr) {
+          const float* bp = block_b + c0 * kc2;
+          const Index cols = std::min(kNr, nc - c0);
+          for (Index r0 = 0; r0 < mc; r0 += kMr) {
+            micro(kc2, block_a + r0 * kc2, bp, c + (i0 + r0) + (j0 + c0) * ldc, ldc,
+                  std::min(kMr, mc - r0), cols, !accumulate && p0 == 0);
+          }
+        }
+      }
+    }
+  }
+}
+
+bool detectBf16Hardware() {
+  __builtin_cpu_init();
+  // libgcc reports AVX-512 features only where the OS saves the ZMM and mask registers.
+  return __builtin_cpu_supports("avx512bf16") && __builtin_cpu_supports("avx512bw") &&
+         __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512f");
+}
+
+#else
+
+bool detectBf16Hardware() { return false; }
+
+#endif  // CEMRL_BF16_X86
+
+}  // namespace
+
+Precision gemmPrecision() { return t_precision; }
+void setGemmPrecision(Precision precision) { t_precision = precision; }
+
+const char* precisionName(Precision precision) {
+  return precision == Precision::Bf16 ? "bf16" : "fp32";
+}
+
+std::optional<Precision> precisionFromName(std::string_view name) {
+  if (name == "fp32") return Precision::Fp32;
+  if (name == "bf16") return Precision::Bf16;
+  return std::nullopt;
+}
+
+std::uint16_t bf16FromFloat(float x) {
+  const std::uint32_t u = bitsOf(x);
+  if ((u & 0x7f800000u) == 0) return static_cast<std::uint16_t>((u >> 16) & 0x8000u);
+  if ((u & 0x7fffffffu) > 0x7f800000u) return static_cast<std::uint16_t>((u >> 16) | 0x0040u);
+  // Round to nearest even on the bits; a carry out of the mantissa raises the exponent
+  // (up to inf at the top), as the hardware's integer add does.
+  return static_cast<std::uint16_t>((u + 0x7fffu + ((u >> 16) & 1u)) >> 16);
+}
+
+float floatFromBf16(std::uint16_t bits) { return fromBits(std::uint32_t(bits) << 16); }
+
+bool haveBf16Hardware() {
+  static const bool have = detectBf16Hardware();
+  return have;
+}
+
+const char* bf16KernelName() { return haveBf16Hardware() ? "avx512bf16" : "emulated"; }
+
+void gemmBf16(Index m, Index n, Index k, const float* a, Index lda, bool transpose_a,
+              const float* b, Index ldb, bool transpose_b, float* c, Index ldc, bool accumulate,
+              Bf16Kernel kernel) {
+  if (kernel == Bf16Kernel::Hardware && !haveBf16Hardware())
+    throw std::logic_error("gemmBf16: this CPU has no AVX512-BF16");
+  if (m <= 0 || n <= 0) return;
+  if (k <= 0) {
+    if (!accumulate) zeroColumns(m, n, c, ldc);
+    return;
+  }
+#if defined(CEMRL_BF16_X86)
+  if (kernel != Bf16Kernel::Emulated && haveBf16Hardware()) {
+    hardwareProduct(m, n, k, a, lda, transpose_a, b, ldb, transpose_b, c, ldc, accumulate);
+    return;
+  }
+#endif
+  emulatedProduct(m, n, k, a, lda, transpose_a, b, ldb, transpose_b, c, ldc, accumulate);
+}
+
+}  // namespace cemrl::nn
