@@ -49,27 +49,58 @@ void zeroColumns(Index m, Index n, float* c, Index ldc) {
 
 // ------------------------------------------------------------------ emulation
 
-// vdpbf16ps's "FTZ out": a denormal result becomes a zero of its sign.
-inline float flushDenormal(float x) {
-  std::uint32_t u = bitsOf(x);
-  if ((u & 0x7f800000u) == 0) u &= 0x80000000u;
-  return fromBits(u);
+// bf16FromFloat without branches, so that the packing loops vectorise.
+inline std::uint32_t bf16Bits(float x) {
+  const std::uint32_t u = bitsOf(x);
+  const std::uint32_t rounded = (u + 0x7fffu + ((u >> 16) & 1u)) >> 16;
+  const std::uint32_t nan = (u >> 16) | 0x0040u;
+  const std::uint32_t r = (u & 0x7fffffffu) > 0x7f800000u ? nan : rounded;
+  return (u & 0x7f800000u) == 0 ? (u >> 16) & 0x8000u : r;
 }
 
-// The hardware's arithmetic (gemm_bf16.h) on plain floats: per depth block, op(A) and
-// op(B) rounded to bf16 (depth padded with +0 to even, rows with +0 to a multiple of
-// kRows), each column summed pair by pair from +0, the odd depth of a pair first, then
-// added to C. kRows lanes at a time with a constant trip count: the form that GCC's
-// default -O2 vectoriser takes (it left a loop over m scalar, 8x slower).
-constexpr Index kRows = 16;
+inline float bf16Value(float x) { return fromBits(bf16Bits(x) << 16); }
 
+constexpr std::uint32_t kMinNormalBits = 0x00800000u;  // FLT_MIN
+
+// One FMA of vdpbf16ps (gemm_bf16.h), exactly: rounded to nearest even, then flushed to a
+// zero of its sign when tiny as x86 detects tininess, after rounding to 24 bits with an
+// unbounded exponent, i.e. |exact| < 2^-126 (1 - 2^-25). fmaf's own rounding differs
+// from that only where it returns +-FLT_MIN (an exact sum in [2^-126 - 2^-150,
+// 2^-126 - 2^-151) rounds up to FLT_MIN in the denormal format, yet is tiny: Zen 5
+// flushes it); there the sum in double decides: a bf16 product is exact in double, and
+// one rounding to 53 bits cannot move a sum across that bound (the bound and every fp32
+// are at least 2^-151 apart, far above double's 2^-179 steps near 2^-126, unless the
+// product is too small to reach the bound at all).
+inline float exactStep(float a, float b, float acc) {
+  const float r = std::fma(a, b, acc);
+  const std::uint32_t u = bitsOf(r), mag = u & 0x7fffffffu;
+  if (mag < kMinNormalBits) return fromBits(u & 0x80000000u);
+  if (mag == kMinNormalBits &&
+      std::abs(std::fma(double(a), double(b), double(acc))) < 0x1p-126 - 0x1p-151)
+    return fromBits(u & 0x80000000u);
+  return r;
+}
+
+// The tile of the emulation: rows x columns of C summed together. Several columns give
+// independent FMA chains (one chain is latency-bound, at a tenth of the FMA rate), and
+// constant trip counts are the form that GCC's default -O2 vectoriser takes.
+constexpr Index kRows = 32;
+constexpr Index kCols = 4;
+
+// The hardware's arithmetic on plain floats: per depth block, op(A) and op(B) rounded to
+// bf16 (depth padded with +0 to even, rows to kRows, columns to kCols), each element
+// summed pair by pair from +0, the odd depth of a pair first, then added to C. The fast
+// loop flushes denormal results as exactStep does and marks any +-FLT_MIN result; a tile
+// that had one (practically never: values within one fp32 step of FLT_MIN) is summed
+// again with exactStep.
 void emulatedProduct(Index m, Index n, Index k, const float* a, Index lda, bool transpose_a,
                      const float* b, Index ldb, bool transpose_b, float* c, Index ldc,
                      bool accumulate) {
   const Index mp = (m + kRows - 1) / kRows * kRows;
+  const Index np = (n + kCols - 1) / kCols * kCols;
   const Index kce_max = (std::min(k, kBf16DepthBlock) + 1) / 2 * 2;
   float* ab = scratch(0, mp * kce_max);  // op(A) block, depth-major: ab[p * mp + i]
-  float* bb = scratch(1, n * kce_max);   // op(B) block, column-major: bb[j * kce + p]
+  float* bb = scratch(1, np * kce_max);  // op(B) block, column-major: bb[j * kce + p]
   for (Index p0 = 0; p0 < k; p0 += kBf16DepthBlock) {
     const Index kc = std::min(kBf16DepthBlock, k - p0);
     const Index kce = (kc + 1) / 2 * 2;
@@ -78,34 +109,65 @@ void emulatedProduct(Index m, Index n, Index k, const float* a, Index lda, bool 
       std::fill(row, row + mp, 0.0f);
       if (p == kc) continue;
       if (transpose_a) {
-        for (Index i = 0; i < m; ++i) row[i] = roundToBf16(a[(p0 + p) + i * lda]);
+        for (Index i = 0; i < m; ++i) row[i] = bf16Value(a[(p0 + p) + i * lda]);
       } else {
-        for (Index i = 0; i < m; ++i) row[i] = roundToBf16(a[i + (p0 + p) * lda]);
+        const float* src = a + (p0 + p) * lda;
+        for (Index i = 0; i < m; ++i) row[i] = bf16Value(src[i]);
       }
     }
+    std::fill(bb, bb + np * kce, 0.0f);
     for (Index j = 0; j < n; ++j) {
       float* col = bb + j * kce;
-      for (Index p = 0; p < kc; ++p)
-        col[p] = roundToBf16(transpose_b ? b[j + (p0 + p) * ldb] : b[(p0 + p) + j * ldb]);
-      if (kce > kc) col[kc] = 0.0f;
+      if (transpose_b) {
+        for (Index p = 0; p < kc; ++p) col[p] = bf16Value(b[j + (p0 + p) * ldb]);
+      } else {
+        const float* src = b + p0 + j * ldb;
+        for (Index p = 0; p < kc; ++p) col[p] = bf16Value(src[p]);
+      }
     }
     const bool overwrite = !accumulate && p0 == 0;
-    for (Index j = 0; j < n; ++j) {
-      const float* col = bb + j * kce;
-      float* cj = c + j * ldc;
+    for (Index j0 = 0; j0 < n; j0 += kCols) {
+      const float* cols = bb + j0 * kce;
       for (Index r0 = 0; r0 < m; r0 += kRows) {
-        float acc[kRows] = {};
+        float acc[kCols][kRows] = {};
+        std::uint32_t marked[kCols][kRows] = {};
         for (Index q = 0; q < kce; q += 2) {
-          const float b_odd = col[q + 1], b_even = col[q];
           const float* a_odd = ab + (q + 1) * mp + r0;
           const float* a_even = ab + q * mp + r0;
-          for (Index l = 0; l < kRows; ++l) {
-            const float t = flushDenormal(std::fma(a_odd[l], b_odd, acc[l]));
-            acc[l] = flushDenormal(std::fma(a_even[l], b_even, t));
+#pragma GCC unroll 4
+          for (Index cc = 0; cc < kCols; ++cc) {
+            const float b_odd = cols[cc * kce + q + 1], b_even = cols[cc * kce + q];
+            for (Index l = 0; l < kRows; ++l) {
+              std::uint32_t u = bitsOf(std::fma(a_odd[l], b_odd, acc[cc][l]));
+              std::uint32_t mag = u & 0x7fffffffu;
+              marked[cc][l] |= mag == kMinNormalBits;
+              u = mag < kMinNormalBits ? u & 0x80000000u : u;
+              u = bitsOf(std::fma(a_even[l], b_even, fromBits(u)));
+              mag = u & 0x7fffffffu;
+              marked[cc][l] |= mag == kMinNormalBits;
+              acc[cc][l] = fromBits(mag < kMinNormalBits ? u & 0x80000000u : u);
+            }
           }
         }
+        std::uint32_t any = 0;
+        for (Index cc = 0; cc < kCols; ++cc)
+          for (Index l = 0; l < kRows; ++l) any |= marked[cc][l];
+        if (any) {
+          for (Index cc = 0; cc < kCols; ++cc)
+            for (Index l = 0; l < kRows; ++l) {
+              float x = 0.0f;
+              for (Index q = 0; q < kce; q += 2) {
+                x = exactStep(ab[(q + 1) * mp + r0 + l], cols[cc * kce + q + 1], x);
+                x = exactStep(ab[q * mp + r0 + l], cols[cc * kce + q], x);
+              }
+              acc[cc][l] = x;
+            }
+        }
         const Index rows = std::min(kRows, m - r0);
-        for (Index l = 0; l < rows; ++l) cj[r0 + l] = overwrite ? acc[l] : cj[r0 + l] + acc[l];
+        for (Index cc = 0; cc < std::min(kCols, n - j0); ++cc) {
+          float* cj = c + (j0 + cc) * ldc + r0;
+          for (Index l = 0; l < rows; ++l) cj[l] = overwrite ? acc[cc][l] : cj[l] + acc[cc][l];
+        }
       }
     }
   }
@@ -192,7 +254,9 @@ CEMRL_BF16_TARGET void packDepth(const float* base, Index ld, Index count, Index
 }
 
 // C tile (rows x cols valid) += A panel (kc2 pairs x kMr) * B panel (kc2 pairs x kNr), or
-// = with overwrite (C then not read).
+// = with overwrite (C then not read). kBoth false: rows <= 16, the upper half of the
+// panel (zero padding) is skipped: m = 300 and 200 end in such a tile (5 % of the work).
+template <bool kBoth>
 CEMRL_BF16_TARGET void micro(Index kc2, const float* ap, const float* bp, float* c, Index ldc,
                              Index rows, Index cols, bool overwrite) {
   __m512 lo[kNr], hi[kNr];
@@ -200,17 +264,17 @@ CEMRL_BF16_TARGET void micro(Index kc2, const float* ap, const float* bp, float*
   for (int j = 0; j < kNr; ++j) lo[j] = hi[j] = _mm512_setzero_ps();
   for (Index q = 0; q < kc2; ++q) {
     const __m512bh a0 = (__m512bh)_mm512_loadu_si512(ap);
-    const __m512bh a1 = (__m512bh)_mm512_loadu_si512(ap + 16);
+    const __m512bh a1 = kBoth ? (__m512bh)_mm512_loadu_si512(ap + 16) : a0;
 #pragma GCC unroll 12
     for (int j = 0; j < kNr; ++j) {
       const __m512bh bj = (__m512bh)_mm512_castps_si512(_mm512_set1_ps(bp[j]));
       lo[j] = _mm512_dpbf16_ps(lo[j], a0, bj);
-      hi[j] = _mm512_dpbf16_ps(hi[j], a1, bj);
+      if (kBoth) hi[j] = _mm512_dpbf16_ps(hi[j], a1, bj);
     }
     ap += kMr;
     bp += kNr;
   }
-  const __mmask16 m0 = laneMask(rows), m1 = laneMask(rows - 16);
+  const __mmask16 m0 = laneMask(rows), m1 = kBoth ? laneMask(rows - 16) : __mmask16(0);
   // Constant indices (unrolled): a runtime index into lo/hi would keep them in memory.
 #pragma GCC unroll 12
   for (int j = 0; j < kNr; ++j) {
@@ -259,8 +323,11 @@ CEMRL_BF16_TARGET void hardwareProduct(Index m, Index n, Index k, const float* a
           const float* bp = block_b + c0 * kc2;
           const Index cols = std::min(kNr, nc - c0);
           for (Index r0 = 0; r0 < mc; r0 += kMr) {
-            micro(kc2, block_a + r0 * kc2, bp, c + (i0 + r0) + (j0 + c0) * ldc, ldc,
-                  std::min(kMr, mc - r0), cols, !accumulate && p0 == 0);
+            const Index rows = std::min(kMr, mc - r0);
+            float* tile = c + (i0 + r0) + (j0 + c0) * ldc;
+            const bool overwrite = !accumulate && p0 == 0;
+            if (rows > 16) micro<true>(kc2, block_a + r0 * kc2, bp, tile, ldc, rows, cols, overwrite);
+            else micro<false>(kc2, block_a + r0 * kc2, bp, tile, ldc, rows, cols, overwrite);
           }
         }
       }
@@ -297,12 +364,9 @@ std::optional<Precision> precisionFromName(std::string_view name) {
 }
 
 std::uint16_t bf16FromFloat(float x) {
-  const std::uint32_t u = bitsOf(x);
-  if ((u & 0x7f800000u) == 0) return static_cast<std::uint16_t>((u >> 16) & 0x8000u);
-  if ((u & 0x7fffffffu) > 0x7f800000u) return static_cast<std::uint16_t>((u >> 16) | 0x0040u);
   // Round to nearest even on the bits; a carry out of the mantissa raises the exponent
   // (up to inf at the top), as the hardware's integer add does.
-  return static_cast<std::uint16_t>((u + 0x7fffu + ((u >> 16) & 1u)) >> 16);
+  return static_cast<std::uint16_t>(bf16Bits(x));
 }
 
 float floatFromBf16(std::uint16_t bits) { return fromBits(std::uint32_t(bits) << 16); }

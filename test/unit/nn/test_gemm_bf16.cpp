@@ -348,6 +348,41 @@ TEST(GemmBf16, HardwareAndEmulationAgreeOnSpecialValues) {
     }
 }
 
+TEST(GemmBf16, FlushesTinyResultsAsTheInstructionDoes) {
+  // One element, depth 4, summed as the instruction does: depth 1, 0, 3, 2. Depths 1 and
+  // 0 make 2^-126 + 2^-149; depth 3 adds a product p; depth 2 adds 0 x 0.
+  //  p = -3 2^-150: exact 2^-126 - 2^-150, which rounds to FLT_MIN in the denormal
+  //    format but is tiny before it (24 bits, unbounded exponent): Zen 5 gives +0;
+  //  p = -5 2^-151: exact 2^-126 - 2^-151 rounds to 2^-126 either way: FLT_MIN;
+  //  p = -2^-126 - 2^-149 + 2^-140 (made of two products): denormal, flushed to +0.
+  struct Case {
+    float a3, b3;
+    float expected;
+  };
+  const Case cases[] = {
+      {3 * 0x1p-75f, -0x1p-75f, 0.0f},
+      {5 * 0x1p-76f, -0x1p-75f, std::numeric_limits<float>::min()},
+  };
+  for (Bf16Kernel kernel : kernelsHere())
+    for (const Case& t : cases) {
+      const float a[4] = {0x1p-75f, 0x1p-63f, 0.0f, t.a3};
+      const float b[4] = {0x1p-74f, 0x1p-63f, 0.0f, t.b3};
+      float c = 1.0f;
+      gemmBf16(1, 1, 4, a, 1, false, b, 4, false, &c, 1, false, kernel);
+      EXPECT_EQ(bitsOf(c), bitsOf(t.expected)) << kernelName(kernel) << " " << t.a3 << " gives " << c;
+    }
+  // Denormal sums flush to a zero of their sign: depth 1 gives +-2^-140, flushed to +-0;
+  // depth 0 adds -0 x 0 = -0, which keeps -0 and turns +0 to +0 (to +0 had the flush
+  // lost the sign).
+  for (Bf16Kernel kernel : kernelsHere())
+    for (float sign : {1.0f, -1.0f}) {
+      const float a[2] = {-0.0f, sign * 0x1p-70f}, b[2] = {0.0f, 0x1p-70f};
+      float c = 1.0f;
+      gemmBf16(1, 1, 2, a, 1, false, b, 2, false, &c, 1, false, kernel);
+      EXPECT_EQ(bitsOf(c), bitsOf(sign * 0.0f)) << kernelName(kernel) << " " << sign;
+    }
+}
+
 TEST(GemmBf16, AColumnHasItsBitsWhateverTheOtherColumns) {
   std::mt19937_64 rng(15);
   for (Bf16Kernel kernel : kernelsHere())
