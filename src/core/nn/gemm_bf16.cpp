@@ -228,35 +228,57 @@ CEMRL_BF16_TARGET void packLanes(const float* base, Index ld, Index count, Index
   }
 }
 
+// One lane's kc contiguous depths as kc2 pairs: conversion in order is already the pair
+// layout (an odd depth's pad +0).
+CEMRL_BF16_TARGET inline void convertRun(const float* src, Index kc, float* out) {
+  const Index kc2 = (kc + 1) / 2;
+  for (Index p = 0; p < kc; p += 32) {
+    const Index left = kc - p;
+    const __m512 lo = _mm512_maskz_loadu_ps(laneMask(left), src + p);
+    const __m512 hi = _mm512_maskz_loadu_ps(laneMask(left - 16), src + p + 16);
+    const __m512i words = (__m512i)_mm512_cvtne2ps_pbh(hi, lo);
+    _mm512_mask_storeu_epi32(out + p / 2, laneMask(kc2 - p / 2), words);
+  }
+}
+
 // Panels of W lanes whose depths are contiguous: lane i, depth p at base[p + i * ld]
-// (B of a forward product, A^T of an input gradient). Each lane's depths convert in
-// order, which is already the pair layout, into `tmp` (W x kc2 dwords); then the 32-bit
-// transpose of the fp32 kernel (SSE 4 x 4) puts them lane-fastest.
+// (A^T of an input gradient). Each lane converts into `tmp` (W x kc2 dwords), then the
+// 32-bit transpose of the fp32 kernel (SSE 4 x 4) puts them lane-fastest.
 template <Index W>
 CEMRL_BF16_TARGET void packDepth(const float* base, Index ld, Index count, Index kc,
                                  float* dst, float* tmp) {
   const Index kc2 = (kc + 1) / 2;
   for (Index l0 = 0; l0 < count; l0 += W) {
     const Index lanes = std::min(W, count - l0);
-    for (Index i = 0; i < lanes; ++i) {
-      const float* src = base + (l0 + i) * ld;
-      float* row = tmp + i * kc2;
-      for (Index p = 0; p < kc; p += 32) {
-        const Index left = kc - p;
-        const __m512 lo = _mm512_maskz_loadu_ps(laneMask(left), src + p);
-        const __m512 hi = _mm512_maskz_loadu_ps(laneMask(left - 16), src + p + 16);
-        const __m512i words = (__m512i)_mm512_cvtne2ps_pbh(hi, lo);
-        _mm512_mask_storeu_epi32(row + p / 2, laneMask(kc2 - p / 2), words);
-      }
-    }
+    for (Index i = 0; i < lanes; ++i) convertRun(base + (l0 + i) * ld, kc, tmp + i * kc2);
     sgemm::packStrided<W>(tmp, kc2, lanes, kc2, dst + l0 * kc2);
+  }
+}
+
+// Dwords from one column of a column-major B panel to the next: a constant, so that the
+// micro-kernel addresses all 12 columns from one pointer.
+constexpr Index kBColStride = kKc / 2;
+
+// op(B) with contiguous depths (B of every forward product: column j, depth p at
+// base[p + j * ld]) packed column-major, kNr columns of kBColStride dwords a panel: the
+// conversion writes the pairs in place and no transpose is needed (the transpose was
+// most of the packing, which was most of a 6-row head's product on 2560 columns).
+CEMRL_BF16_TARGET void packBColumns(const float* base, Index ld, Index count, Index kc,
+                                    float* dst) {
+  const Index kc2 = (kc + 1) / 2;
+  const Index padded = (count + kNr - 1) / kNr * kNr;
+  for (Index j = 0; j < padded; ++j) {
+    float* out = dst + j * kBColStride;
+    if (j < count) convertRun(base + j * ld, kc, out);
+    else std::fill(out, out + kc2, 0.0f);
   }
 }
 
 // C tile (rows x cols valid) += A panel (kc2 pairs x kMr) * B panel (kc2 pairs x kNr), or
 // = with overwrite (C then not read). kBoth false: rows <= 16, the upper half of the
 // panel (zero padding) is skipped: m = 300 and 200 end in such a tile (5 % of the work).
-template <bool kBoth>
+// kBColumns: the B panel is column-major (packBColumns), else pair-major (packLanes).
+template <bool kBoth, bool kBColumns>
 CEMRL_BF16_TARGET void micro(Index kc2, const float* ap, const float* bp, float* c, Index ldc,
                              Index rows, Index cols, bool overwrite) {
   __m512 lo[kNr], hi[kNr];
@@ -267,12 +289,13 @@ CEMRL_BF16_TARGET void micro(Index kc2, const float* ap, const float* bp, float*
     const __m512bh a1 = kBoth ? (__m512bh)_mm512_loadu_si512(ap + 16) : a0;
 #pragma GCC unroll 12
     for (int j = 0; j < kNr; ++j) {
-      const __m512bh bj = (__m512bh)_mm512_castps_si512(_mm512_set1_ps(bp[j]));
+      const float pair = kBColumns ? bp[j * kBColStride] : bp[j];
+      const __m512bh bj = (__m512bh)_mm512_castps_si512(_mm512_set1_ps(pair));
       lo[j] = _mm512_dpbf16_ps(lo[j], a0, bj);
       if (kBoth) hi[j] = _mm512_dpbf16_ps(hi[j], a1, bj);
     }
     ap += kMr;
-    bp += kNr;
+    bp += kBColumns ? 1 : kNr;
   }
   const __mmask16 m0 = laneMask(rows), m1 = kBoth ? laneMask(rows - 16) : __mmask16(0);
   // Constant indices (unrolled): a runtime index into lo/hi would keep them in memory.
@@ -306,7 +329,8 @@ CEMRL_BF16_TARGET void hardwareProduct(Index m, Index n, Index k, const float* a
   const Index mc_max = (std::min(m, kMc) + kMr - 1) / kMr * kMr;
   const Index nc_max = (std::min(n, kNc) + kNr - 1) / kNr * kNr;
   float* block_a = scratch(0, mc_max * kc2_max);
-  float* block_b = scratch(1, nc_max * kc2_max);
+  // Column-major B panels (forward products) take kBColStride dwords a column.
+  float* block_b = scratch(1, nc_max * (transpose_b ? kc2_max : kBColStride));
   float* tmp = scratch(2, kMr * kc2_max);
   for (Index j0 = 0; j0 < n; j0 += kNc) {
     const Index nc = std::min(kNc, n - j0);
@@ -314,20 +338,26 @@ CEMRL_BF16_TARGET void hardwareProduct(Index m, Index n, Index k, const float* a
       const Index kc = std::min(kKc, k - p0);
       const Index kc2 = (kc + 1) / 2;
       if (transpose_b) packLanes<kNr>(b + j0 + p0 * ldb, ldb, nc, kc, block_b);
-      else packDepth<kNr>(b + p0 + j0 * ldb, ldb, nc, kc, block_b, tmp);
+      else packBColumns(b + p0 + j0 * ldb, ldb, nc, kc, block_b);
       for (Index i0 = 0; i0 < m; i0 += kMc) {
         const Index mc = std::min(kMc, m - i0);
         if (transpose_a) packDepth<kMr>(a + p0 + i0 * lda, lda, mc, kc, block_a, tmp);
         else packLanes<kMr>(a + i0 + p0 * lda, lda, mc, kc, block_a);
         for (Index c0 = 0; c0 < nc; c0 += kNr) {
-          const float* bp = block_b + c0 * kc2;
+          const float* bp = block_b + c0 * (transpose_b ? kc2 : kBColStride);
           const Index cols = std::min(kNr, nc - c0);
           for (Index r0 = 0; r0 < mc; r0 += kMr) {
             const Index rows = std::min(kMr, mc - r0);
             float* tile = c + (i0 + r0) + (j0 + c0) * ldc;
             const bool overwrite = !accumulate && p0 == 0;
-            if (rows > 16) micro<true>(kc2, block_a + r0 * kc2, bp, tile, ldc, rows, cols, overwrite);
-            else micro<false>(kc2, block_a + r0 * kc2, bp, tile, ldc, rows, cols, overwrite);
+            const float* ap = block_a + r0 * kc2;
+            if (transpose_b) {
+              if (rows > 16) micro<true, false>(kc2, ap, bp, tile, ldc, rows, cols, overwrite);
+              else micro<false, false>(kc2, ap, bp, tile, ldc, rows, cols, overwrite);
+            } else {
+              if (rows > 16) micro<true, true>(kc2, ap, bp, tile, ldc, rows, cols, overwrite);
+              else micro<false, true>(kc2, ap, bp, tile, ldc, rows, cols, overwrite);
+            }
           }
         }
       }

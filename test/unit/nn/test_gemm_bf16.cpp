@@ -307,6 +307,41 @@ TEST(GemmBf16, HardwareAndEmulationGiveTheSameBits) {
               }
 }
 
+TEST(GemmBf16, ManyColumnsSpanSeveralBlocks) {
+  // More columns than the hardware kernel's B block (2040) and rows than its A block (128),
+  // each transpose pair: bits as the emulation's, error as bounded above.
+  std::mt19937_64 rng(18);
+  for (bool ta : kTransposes)
+    for (bool tb : kTransposes) {
+      Product input(130, 2100, 41, ta, tb);
+      input.fill(rng, 1.0);
+      Matrix<double> exact, abs_sum;
+      exactProduct(input, false, exact, abs_sum);
+      std::vector<Product> results;
+      for (Bf16Kernel kernel : kernelsHere()) {
+        results.push_back(input);
+        results.back().run(true, kernel);
+        const Product& p = results.back();
+        ASSERT_TRUE(p.guardsIntact()) << kernelName(kernel);
+        double worst = 0.0;
+        for (Index j = 0; j < p.n; ++j)
+          for (Index i = 0; i < p.m; ++i) {
+            const double before = input.c[i + j * p.ldc];
+            const double got = double(p.c[i + j * p.ldc]) - before;
+            worst = std::max(worst, (std::abs(got - exact(i, j)) - std::abs(before) * 0x1p-24) /
+                                        abs_sum(i, j));
+          }
+        EXPECT_LE(worst, operandBound(41)) << kernelName(kernel) << " " << p.name(true);
+      }
+      if (results.size() == 2) {
+        EXPECT_EQ(std::memcmp(results[0].c.data(), results[1].c.data(),
+                              sizeof(float) * results[0].c.size()),
+                  0)
+            << ta << tb;
+      }
+    }
+}
+
 TEST(GemmBf16, HardwareAndEmulationAgreeOnSpecialValues) {
   if (!haveBf16Hardware()) GTEST_SKIP() << "this CPU has no AVX512-BF16: only the emulation runs";
   std::mt19937_64 rng(14);
