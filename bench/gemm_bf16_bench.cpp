@@ -271,8 +271,9 @@ int main(int argc, char** argv) {
   }
   if (cemrl::nn::haveBf16Hardware()) {
     const double measured = bf16PeakGflops();
-    // Assumption: two 512-bit vdpbf16ps a cycle (Zen 5's two FMA pipes; Zen 4 and Intel
-    // server cores issue one), each 16 lanes x 2 bf16 multiply-adds = 64 FLOP.
+    // Assumption: two 512-bit vdpbf16ps a cycle, Zen 5's two 512-bit FMA pipes (the same
+    // two that give the fp32 loop 64 FLOP a cycle), each 16 lanes x 2 bf16 multiply-adds =
+    // 64 FLOP. Other cores may issue fewer; the register loop says what this one does.
     const double nominal = ghz * 2 * 16 * 2 * 2;
     std::printf("bf16 peak: vdpbf16ps register loop %.0f GFLOP/s (%.0f FLOP/cycle); nominal "
                 "%.0f GFLOP/s = %.2f GHz x 2 instr/cycle x 16 lanes x 2 MACs x 2 FLOP\n",
