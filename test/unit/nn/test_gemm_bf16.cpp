@@ -11,6 +11,7 @@
 
 #include "cemrl/nn/gemm.h"
 #include "cemrl/nn/gemm_bf16.h"
+#include "cemrl/nn/linear.h"
 #include "cemrl/nn/random.h"
 
 #if defined(__GNUC__) && defined(__x86_64__)
@@ -540,4 +541,41 @@ TEST(GemmPrecision, ColumnsAsInUnderBf16GiveTheWholeProductsBits) {
   Matrix<float> tail(200, 3);
   gemmColumnsAsIn<float>(tail, a, b.rightCols(3), 32);
   EXPECT_EQ(std::memcmp(tail.data(), full.rightCols(3).eval().data(), sizeof(float) * 200 * 3), 0);
+}
+
+TEST(GemmPrecision, ALayersForwardAndBackwardProductsTakeBf16) {
+  // A SAC hidden layer (300 -> 300, batch 256): y = W x, dW = dY x^T, dX = W^T dY under
+  // Bf16 each within the bf16 bound of its fp32 value (both carry fp32 summation error),
+  // and none equal to it, so all three products went through the bf16 kernel.
+  std::mt19937_64 rng(19);
+  Linear<float> layer(300, 300);
+  fillNormal(layer.weight(), rng);
+  Matrix<float> x(300, 256), dy(300, 256);
+  fillNormal(x, rng);
+  fillNormal(dy, rng);
+  auto run = [&](Precision precision, Matrix<float>& y, Matrix<float>& dw, Matrix<float>& dx) {
+    ScopedGemmPrecision scope(precision);
+    layer.zeroGrad();
+    y = layer.forward(x);
+    dx = layer.backward(dy);
+    dw = layer.weightGrad();
+  };
+  Matrix<float> y32, dw32, dx32, y16, dw16, dx16;
+  run(Precision::Fp32, y32, dw32, dx32);
+  run(Precision::Bf16, y16, dw16, dx16);
+  const Matrix<double> w = layer.weight().cast<double>().cwiseAbs();
+  const Matrix<double> xa = x.cast<double>().cwiseAbs(), dya = dy.cast<double>().cwiseAbs();
+  const Matrix<double> y_scale = w * xa, dw_scale = dya * xa.transpose(),
+                       dx_scale = w.transpose() * dya;
+  const double bound = operandBound(300) + summationBound(300);
+  auto worst = [](const Matrix<float>& a, const Matrix<float>& b, const Matrix<double>& scale) {
+    return ((a.cast<double>() - b.cast<double>()).cwiseAbs().array() / scale.array()).maxCoeff();
+  };
+  // The bias is zero (Linear starts so): y is the product alone.
+  EXPECT_LE(worst(y16, y32, y_scale), bound);
+  EXPECT_LE(worst(dw16, dw32, dw_scale), bound);
+  EXPECT_LE(worst(dx16, dx32, dx_scale), bound);
+  EXPECT_GT(worst(y16, y32, y_scale), 0.0);
+  EXPECT_GT(worst(dw16, dw32, dw_scale), 0.0);
+  EXPECT_GT(worst(dx16, dx32, dx_scale), 0.0);
 }
