@@ -83,16 +83,92 @@ inline float exactStep(float a, float b, float acc) {
 
 // The tile of the emulation: rows x columns of C summed together. Several columns give
 // independent FMA chains (one chain is latency-bound, at a tenth of the FMA rate), and
-// constant trip counts are the form that GCC's default -O2 vectoriser takes.
+// constant trip counts are the form that GCC's default -O2 vectoriser takes. 8 vector
+// accumulators: 32 rows in 16-float registers, 16 in 8-float ones (an AVX2 build on Zen 5
+// ran the SAC products at 14 GFLOP/s with 32 rows, 19 with 16).
+#if defined(__AVX512F__)
 constexpr Index kRows = 32;
+#else
+constexpr Index kRows = 16;
+#endif
 constexpr Index kCols = 4;
+
+// acc (kCols x kRows, from +0) = the pair-by-pair sums of a tile, kce depths of the
+// packed blocks (ab: depth-major, mp rows; cols: kCols columns of kce).
+#if defined(__x86_64__) && defined(__FMA__)
+// x86 with FMA in the build: the FMAs themselves flush, with MXCSR's flush-to-zero, which
+// detects tininess as vdpbf16ps does (after rounding; Zen 5 checked on the FLT_MIN edge
+// in test_gemm_bf16), rounding to nearest even set for the tile whatever the caller's
+// mode. 2.8x the software flush below (AVX-512 build, Zen 5). A call apart, its stores fenced before MXCSR is
+// restored, so that the compiler cannot move the tile's FMAs out of the FTZ region nor
+// the caller's C update into it.
+__attribute__((noinline)) void sumTile(Index kce, const float* ab, Index mp, Index r0,
+                                       const float* cols, float (*out)[kRows]) {
+  const unsigned saved = _mm_getcsr();
+  _mm_setcsr((saved & ~0x6000u) | 0x8000u);  // RC = nearest, FTZ on
+  float acc[kCols][kRows] = {};
+  for (Index q = 0; q < kce; q += 2) {
+    const float* a_odd = ab + (q + 1) * mp + r0;
+    const float* a_even = ab + q * mp + r0;
+#pragma GCC unroll 4
+    for (Index cc = 0; cc < kCols; ++cc) {
+      const float b_odd = cols[cc * kce + q + 1], b_even = cols[cc * kce + q];
+      for (Index l = 0; l < kRows; ++l)
+        acc[cc][l] = std::fma(a_even[l], b_even, std::fma(a_odd[l], b_odd, acc[cc][l]));
+    }
+  }
+  std::memcpy(out, acc, sizeof acc);
+  asm volatile("" : : : "memory");
+  _mm_setcsr(saved);
+}
+#else
+// Elsewhere the flush in software: the fast loop flushes denormal results as exactStep
+// does and marks any +-FLT_MIN result; a tile that had one (practically never: values
+// within one fp32 step of FLT_MIN) is summed again with exactStep.
+void sumTile(Index kce, const float* ab, Index mp, Index r0, const float* cols,
+             float (*out)[kRows]) {
+  float acc[kCols][kRows] = {};
+  std::uint32_t marked[kCols][kRows] = {};
+  for (Index q = 0; q < kce; q += 2) {
+    const float* a_odd = ab + (q + 1) * mp + r0;
+    const float* a_even = ab + q * mp + r0;
+#pragma GCC unroll 4
+    for (Index cc = 0; cc < kCols; ++cc) {
+      const float b_odd = cols[cc * kce + q + 1], b_even = cols[cc * kce + q];
+      for (Index l = 0; l < kRows; ++l) {
+        std::uint32_t u = bitsOf(std::fma(a_odd[l], b_odd, acc[cc][l]));
+        std::uint32_t mag = u & 0x7fffffffu;
+        marked[cc][l] |= mag == kMinNormalBits;
+        u = mag < kMinNormalBits ? u & 0x80000000u : u;
+        u = bitsOf(std::fma(a_even[l], b_even, fromBits(u)));
+        mag = u & 0x7fffffffu;
+        marked[cc][l] |= mag == kMinNormalBits;
+        acc[cc][l] = fromBits(mag < kMinNormalBits ? u & 0x80000000u : u);
+      }
+    }
+  }
+  std::uint32_t any = 0;
+  for (Index cc = 0; cc < kCols; ++cc)
+    for (Index l = 0; l < kRows; ++l) any |= marked[cc][l];
+  if (any) {
+    for (Index cc = 0; cc < kCols; ++cc)
+      for (Index l = 0; l < kRows; ++l) {
+        float x = 0.0f;
+        for (Index q = 0; q < kce; q += 2) {
+          x = exactStep(ab[(q + 1) * mp + r0 + l], cols[cc * kce + q + 1], x);
+          x = exactStep(ab[q * mp + r0 + l], cols[cc * kce + q], x);
+        }
+        acc[cc][l] = x;
+      }
+  }
+  std::memcpy(out, acc, sizeof acc);
+}
+#endif
 
 // The hardware's arithmetic on plain floats: per depth block, op(A) and op(B) rounded to
 // bf16 (depth padded with +0 to even, rows to kRows, columns to kCols), each element
-// summed pair by pair from +0, the odd depth of a pair first, then added to C. The fast
-// loop flushes denormal results as exactStep does and marks any +-FLT_MIN result; a tile
-// that had one (practically never: values within one fp32 step of FLT_MIN) is summed
-// again with exactStep.
+// summed pair by pair from +0 (sumTile), the odd depth of a pair first, then added to C
+// (under the caller's MXCSR, as the hardware kernel's add).
 void emulatedProduct(Index m, Index n, Index k, const float* a, Index lda, bool transpose_a,
                      const float* b, Index ldb, bool transpose_b, float* c, Index ldc,
                      bool accumulate) {
@@ -129,40 +205,8 @@ void emulatedProduct(Index m, Index n, Index k, const float* a, Index lda, bool 
     for (Index j0 = 0; j0 < n; j0 += kCols) {
       const float* cols = bb + j0 * kce;
       for (Index r0 = 0; r0 < m; r0 += kRows) {
-        float acc[kCols][kRows] = {};
-        std::uint32_t marked[kCols][kRows] = {};
-        for (Index q = 0; q < kce; q += 2) {
-          const float* a_odd = ab + (q + 1) * mp + r0;
-          const float* a_even = ab + q * mp + r0;
-#pragma GCC unroll 4
-          for (Index cc = 0; cc < kCols; ++cc) {
-            const float b_odd = cols[cc * kce + q + 1], b_even = cols[cc * kce + q];
-            for (Index l = 0; l < kRows; ++l) {
-              std::uint32_t u = bitsOf(std::fma(a_odd[l], b_odd, acc[cc][l]));
-              std::uint32_t mag = u & 0x7fffffffu;
-              marked[cc][l] |= mag == kMinNormalBits;
-              u = mag < kMinNormalBits ? u & 0x80000000u : u;
-              u = bitsOf(std::fma(a_even[l], b_even, fromBits(u)));
-              mag = u & 0x7fffffffu;
-              marked[cc][l] |= mag == kMinNormalBits;
-              acc[cc][l] = fromBits(mag < kMinNormalBits ? u & 0x80000000u : u);
-            }
-          }
-        }
-        std::uint32_t any = 0;
-        for (Index cc = 0; cc < kCols; ++cc)
-          for (Index l = 0; l < kRows; ++l) any |= marked[cc][l];
-        if (any) {
-          for (Index cc = 0; cc < kCols; ++cc)
-            for (Index l = 0; l < kRows; ++l) {
-              float x = 0.0f;
-              for (Index q = 0; q < kce; q += 2) {
-                x = exactStep(ab[(q + 1) * mp + r0 + l], cols[cc * kce + q + 1], x);
-                x = exactStep(ab[q * mp + r0 + l], cols[cc * kce + q], x);
-              }
-              acc[cc][l] = x;
-            }
-        }
+        float acc[kCols][kRows];
+        sumTile(kce, ab, mp, r0, cols, acc);
         const Index rows = std::min(kRows, m - r0);
         for (Index cc = 0; cc < std::min(kCols, n - j0); ++cc) {
           float* cj = c + (j0 + cc) * ldc + r0;
