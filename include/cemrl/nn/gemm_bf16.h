@@ -15,12 +15,18 @@
 //    zero of their sign, NaN kept NaN with its quiet bit set, overflow to inf;
 //  - each fp32 lane takes a pair of depths (2q, 2q+1) per instruction, as two FMAs in
 //    this order: acc = fma(a[2q+1], b[2q+1], acc), then acc = fma(a[2q], b[2q], acc),
-//    each with denormal inputs as zero and a denormal result flushed to a zero of its
-//    sign, round to nearest even, MXCSR ignored (Intel SDM's pseudo-code; Zen 5 agreed
-//    on 3.2M random and 3.2M denormal/inf/NaN-heavy lanes; other orders or a single
-//    rounding of the pair did not); an odd depth is padded with bf16 +0;
+//    each rounded to nearest even with denormal inputs as zero and a tiny result
+//    flushed to a zero of its sign, tininess as x86 detects it (after rounding to 24
+//    bits with an unbounded exponent: 2^-126 - 2^-150 flushes though it rounds to
+//    FLT_MIN), MXCSR ignored (Intel SDM's pseudo-code; Zen 5 agreed on 3.2M random and
+//    3.2M denormal/inf/NaN-heavy lanes and on that edge; other orders or one rounding of
+//    the pair did not); an odd depth is padded with bf16 +0;
 //  - the depth is summed in blocks of kBf16DepthBlock from +0, each block's sum added
-//    to C (plain fp32 add) in order, as the blocked kernel does.
+//    to C in order with a plain fp32 add (under the caller's MXCSR in both kernels), as
+//    the blocked kernel does.
+// Speed of the emulation: about 70 GFLOP/s on Zen 5's SAC products in an AVX-512 build
+// (its FMAs flush through MXCSR's flush-to-zero), a fifth of the hardware kernel;
+// builds without FMA flush in software and call libm's fmaf: the same bits, far slower.
 
 #include <cstdint>
 #include <optional>
