@@ -24,8 +24,9 @@
 //  - the depth is summed in blocks of kBf16DepthBlock from +0, each block's sum added
 //    to C in order with a plain fp32 add (under the caller's MXCSR in both kernels), as
 //    the blocked kernel does.
-// Speed of the emulation: about 70 GFLOP/s on Zen 5's SAC products in an AVX-512 build
-// (its FMAs flush through MXCSR's flush-to-zero), a fifth of the hardware kernel;
+// Speed of the emulation (Zen 5, Release build, the SAC update's products): about 110
+// GFLOP/s built for AVX-512 and 75 for AVX2 (its FMAs flush through MXCSR's
+// flush-to-zero), against 380 for the hardware kernel and 195 / 109 for our fp32 ones;
 // builds without FMA flush in software and call libm's fmaf: the same bits, far slower.
 
 #include <cstdint>

@@ -84,8 +84,8 @@ inline float exactStep(float a, float b, float acc) {
 // The tile of the emulation: rows x columns of C summed together. Several columns give
 // independent FMA chains (one chain is latency-bound, at a tenth of the FMA rate), and
 // constant trip counts are the form that GCC's default -O2 vectoriser takes. 8 vector
-// accumulators: 32 rows in 16-float registers, 16 in 8-float ones (an AVX2 build on Zen 5
-// ran the SAC products at 14 GFLOP/s with 32 rows, 19 with 16).
+// accumulators: 32 rows in 16-float registers, 16 in 8-float ones (an AVX2 build at -O2
+// on Zen 5 ran the SAC products at 14 GFLOP/s with 32 rows, 19 with 16).
 #if defined(__AVX512F__)
 constexpr Index kRows = 32;
 #else
@@ -99,7 +99,7 @@ constexpr Index kCols = 4;
 // x86 with FMA in the build: the FMAs themselves flush, with MXCSR's flush-to-zero, which
 // detects tininess as vdpbf16ps does (after rounding; Zen 5 checked on the FLT_MIN edge
 // in test_gemm_bf16), rounding to nearest even set for the tile whatever the caller's
-// mode. 2.8x the software flush below (AVX-512 build, Zen 5). A call apart, its stores fenced before MXCSR is
+// mode. 2.8x the software flush below (AVX-512 build at -O2, Zen 5). A call apart, its stores fenced before MXCSR is
 // restored, so that the compiler cannot move the tile's FMAs out of the FTZ region nor
 // the caller's C update into it.
 __attribute__((noinline)) void sumTile(Index kce, const float* ab, Index mp, Index r0,
