@@ -11,9 +11,6 @@
 //   RESULT <key> latency <p50 us> <p99 us> 0 0
 // (CPU time is less sensitive than wall time to other work on a shared machine.)
 //
-// sac_update_ln is the SAC update with layer-normalised critics (sac.critic_layer_norm),
-// ours only, to compare with sac_update in the same run.
-//
 // Usage: learning_bench [--rounds N] [--calls N] [--quick] [--only key,key,...]
 #include <algorithm>
 #include <chrono>
@@ -242,10 +239,9 @@ void timeLatency(const char* key, const Options& opt, Call call) {
 }
 
 // ------------------------------------------------------------------ benchmarks
-void benchSac(const Options& opt, const char* key, int threads, bool critic_layer_norm = false) {
+void benchSac(const Options& opt, const char* key, int threads) {
   cemrl::SacConfig config;
   config.threads = threads;
-  config.critic_layer_norm = critic_layer_norm;
   config.obs_dim = kObs;
   config.latent_dim = kLatent;
   config.action_dim = kAction;
@@ -442,8 +438,6 @@ int main(int argc, char** argv) {
   if (opt.wanted("sac_update")) benchSac(opt, "sac_update", 1);
   // SacConfig::threads = 2: the critics side by side (the same result as 1 thread).
   if (opt.wanted("sac_update_2t")) benchSac(opt, "sac_update_2t", 2);
-  // sac.critic_layer_norm: what the normalisation costs, against sac_update (ours only).
-  if (opt.wanted("sac_update_ln")) benchSac(opt, "sac_update_ln", 1, true);
   if (opt.wanted("elbo_200")) benchElbo(opt, "elbo_200", 200, 200, 20, 1);
   if (opt.wanted("elbo_470")) benchElbo(opt, "elbo_470", 470, 270, 8, 1);
   // Encoder and decoder threads = 2: the encoder's two column halves and the decoder's

@@ -1,5 +1,5 @@
 # ant-stationary-vel: goal velocity U[1, 5] m/s, fixed for the episode.
-#   reward = -|v_x - v_goal| - 0.5 sum a^2 - 5e-4 sum clip(cfrc_ext, -1, 1)^2 + 1 (cemrl.md section 6).
+#   reward = -|v_x - v_goal| - 0.5 sum a^2 - 5e-4 sum clip(cfrc_ext, -1, 1)^2 + 1, as in the released code.
 # One format for both front ends: the launch files load this file as the node's private
 # parameters, the ROS-free tools read it with yaml-cpp. Units: SI.
 env:
@@ -30,13 +30,13 @@ env:
     landmark_spacing: 10.0    # location trigger: m between landmarks
     landmark_jitter: 5.0      # m, U[0, jitter] added to each spacing
 
-# Learning (cemrl_train, trainer_node). Settings of the released code (cemrl.md sec. 7)
-# except the encoder width: 200 (as PEARL) instead of 10 x input.
+# Learning (cemrl_train, trainer_node). Settings of the released code (paper Sec. 5.6
+# links it) except the encoder width: 200 (PEARL's) instead of 10 x input.
 encoder:
   hidden: [200, 200, 200]
   num_classes: 1              # K base tasks
   latent_dim: 1               # D
-  context_length: 20          # T transitions (cemrl.md sec. 7: ant 20-30)
+  context_length: 20          # T transitions (the released code: 20-30 for the ant)
   learned_prior: false        # false: p(z|k) = N(k, prior_std^2)
   prior_std: 0.5
 decoder:

@@ -33,11 +33,10 @@ env:
     # the forward task must not hand out the backward task for free.
     first_landmark: positive  # either | positive | negative
 
-# Learning (cemrl_train, trainer_node). Settings of the released code (cemrl.md sec. 7)
-# except where a comment says otherwise, for wall-clock efficiency on a 2-core laptop
-# (the same choices as cheetah_non_stationary_vel.yaml): encoder width 200 (as PEARL)
-# instead of 10 x input = 470, 5x cheaper; 5x fewer collected steps per epoch for the same
-# SAC updates; at most 1000 reconstruction steps per epoch.
+# Learning (cemrl_train, trainer_node). Settings of the released code (paper Sec. 5.6
+# links it) except where a comment says otherwise (released values in parentheses): encoder
+# width 200 (PEARL's) instead of 10 x input, fewer collected steps per epoch for the same
+# SAC updates, at most 1000 reconstruction steps per epoch.
 encoder:
   hidden: [200, 200, 200]
   num_classes: 2              # K base tasks

@@ -29,11 +29,10 @@ env:
     min_interval_steps: 100   # time trigger: steps between changes, uniform
     max_interval_steps: 300
 
-# Learning (cemrl_train, trainer_node). Settings of the released code (cemrl.md sec. 7)
-# except, for wall-clock efficiency on a 2-core laptop (as the velocity configs): encoder
-# width 200 (as PEARL) instead of 10 x input = 470, 5x cheaper; 4x fewer collected steps
-# per epoch for the same SAC updates (1 update per env step); at most 1000
-# reconstruction steps per epoch.
+# Learning (cemrl_train, trainer_node). Settings of the released code (paper Sec. 5.6
+# links it) except where a comment says otherwise (released values in parentheses): encoder
+# width 200 (PEARL's) instead of 10 x input, fewer collected steps per epoch for the same
+# SAC updates, at most 1000 reconstruction steps per epoch.
 encoder:
   hidden: [200, 200, 200]
   num_classes: 3              # K base tasks
@@ -53,8 +52,8 @@ reconstruction:
   patience: 300               # steps without a better validation loss
   # true: the class head learns each transition's base task from its label (known in
   # simulation; the released code's component_constraint_learning). false: from the ELBO
-  # alone, which here codes rollover and stand-up in one class (docs/results.md, 124k
-  # steps and the random-data studies). Inference never sees labels either way.
+  # alone (docs/runs/cheetah_mixed_tasks_supervised_142k). Inference never sees labels
+  # either way.
   class_supervision: true
   class_loss_weight: 1.0      # of the cross-entropy -log q(base task | context)
 sac:

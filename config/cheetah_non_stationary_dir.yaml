@@ -26,11 +26,10 @@ env:
     landmark_spacing: 10.0    # location trigger: m between landmarks
     landmark_jitter: 5.0      # m, U[0, jitter] added to each spacing
 
-# Learning (cemrl_train, trainer_node). Settings of the released code (cemrl.md sec. 7)
-# except where a comment says otherwise, for wall-clock efficiency on a 2-core laptop
-# (the same choices as cheetah_non_stationary_vel.yaml): encoder width 200 (as PEARL)
-# instead of 10 x input = 470, 5x cheaper; 5x fewer collected steps per epoch for the same
-# SAC updates; at most 1000 reconstruction steps per epoch.
+# Learning (cemrl_train, trainer_node). Settings of the released code (paper Sec. 5.6
+# links it) except where a comment says otherwise (released values in parentheses): encoder
+# width 200 (PEARL's) instead of 10 x input, fewer collected steps per epoch for the same
+# SAC updates, at most 1000 reconstruction steps per epoch.
 encoder:
   hidden: [200, 200, 200]
   num_classes: 2              # K base tasks
@@ -52,10 +51,9 @@ reconstruction:
 sac:
   hidden: [300, 300, 300]
   lr: 3.0e-4
-  # The critics at 3.3x the released rate up to 100k, annealed to it by 180k: the
-  # released 100k return by 38-67k (median of five seeds 41.6k; 3e-4: 58-83k). Some
-  # epochs put both directions on one class: scripts/select_model.sh passes over them
-  # (docs/results.md).
+  # The critics' Adam rate (the policy and the temperature keep lr): 1e-3 up to 100k env
+  # steps, then down to the released 3e-4 by 180k
+  # (docs/runs/cheetah_non_stationary_dir_q_lr_schedule_211k).
   q_lr: 1.0e-3
   q_lr_final: 3.0e-4
   q_lr_anneal_steps: [100000, 180000]

@@ -26,13 +26,10 @@ env:
     landmark_spacing: 10.0    # location trigger: m between landmarks
     landmark_jitter: 5.0      # m, U[0, jitter] added to each spacing
 
-# Learning (cemrl_train, trainer_node). Settings of the released code (cemrl.md sec. 7)
-# except where a comment says otherwise, for wall-clock efficiency on a 2-core laptop:
-# encoder width 200 (as PEARL) instead of 10 x input = 470, 5x cheaper; 5x fewer
-# collected steps per epoch for the same SAC updates (more updates per env step: better
-# sample efficiency, and collection is not where the time goes); at most 1000
-# reconstruction steps per epoch (the encoder is refit every epoch, and early stopping
-# rarely ended the released 5000 sooner).
+# Learning (cemrl_train, trainer_node). Settings of the released code (paper Sec. 5.6
+# links it) except where a comment says otherwise (released values in parentheses): encoder
+# width 200 (PEARL's) instead of 10 x input, fewer collected steps per epoch for the same
+# SAC updates, at most 1000 reconstruction steps per epoch.
 encoder:
   hidden: [200, 200, 200]
   num_classes: 1              # K base tasks
@@ -40,9 +37,6 @@ encoder:
   context_length: 10          # T transitions
   learned_prior: false        # false: p(z|k) = N(k, prior_std^2)
   prior_std: 0.5
-  # previous_reward: false    # true: each context transition also carries the reward before
-                              # it; fewer stalls at the mirror goal on two seeds, not kept
-                              # (docs/runs/cheetah_non_stationary_vel_previous_reward_269k)
 decoder:
   hidden: [200, 200]
   # state_dims: 20            # leading next-state dims predicted (default: all)
@@ -70,8 +64,7 @@ train:
   sac_batch_size: 256
   checkpoint_every: 1         # epochs
   snapshot_buffer: true       # so that --resume continues with the same data
-  next_z: same                # SAC's target on the transition's own z: about 2x faster learning
-                              # here than next (docs/results.md)
+  next_z: same                # SAC's target on the transition's own z (next: the next one's)
 eval:
   episodes: 5                 # on test tasks, with task switches and again without
   switching: {mode: time, min_interval_steps: 100, max_interval_steps: 200}

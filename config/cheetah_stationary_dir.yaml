@@ -24,8 +24,8 @@ env:
     landmark_spacing: 10.0    # location trigger: m between landmarks
     landmark_jitter: 5.0      # m, U[0, jitter] added to each spacing
 
-# Learning (cemrl_train, trainer_node). Settings of the released code (cemrl.md sec. 7)
-# except the encoder width: 200 (as PEARL) instead of 10 x input = 470, 5x cheaper.
+# Learning (cemrl_train, trainer_node). Settings of the released code (paper Sec. 5.6
+# links it) except the encoder width: 200 (PEARL's) instead of 10 x input.
 encoder:
   hidden: [200, 200, 200]
   num_classes: 2              # K base tasks

@@ -6,8 +6,7 @@ env:
   episode_length: 200          # steps of 0.05 s, then truncated
   frame_skip: 5               # physics steps (0.01 s) per env step
   # Released layout: 20 values with the torso's x. Left out (19 values): even in 200-step
-  # episodes x reaches 30 m at 3 m/s; a run with it stayed at |v - goal| 1.3 m/s for 90k
-  # steps, where the non-stationary one (without it) was at 0.6.
+  # episodes x reaches 30 m at 3 m/s, inputs the policy never saw while it was slower.
   observe_forward_position: false
   ctrl_cost_weight: 0.05      # reward -= weight * sum(a^2)
   reset_noise:
@@ -27,11 +26,10 @@ env:
     landmark_spacing: 10.0    # location trigger: m between landmarks
     landmark_jitter: 5.0      # m, U[0, jitter] added to each spacing
 
-# Learning (cemrl_train, trainer_node). Settings of the released code (cemrl.md sec. 7)
-# except where a comment says otherwise, for wall-clock efficiency on a 2-core laptop
-# (the same choices as cheetah_non_stationary_vel.yaml): encoder width 200 (as PEARL)
-# instead of 10 x input = 470, 5x cheaper; 2.5x fewer collected steps per epoch for the
-# same SAC updates; at most 1000 reconstruction steps per epoch.
+# Learning (cemrl_train, trainer_node). Settings of the released code (paper Sec. 5.6
+# links it) except where a comment says otherwise (released values in parentheses): encoder
+# width 200 (PEARL's) instead of 10 x input, fewer collected steps per epoch for the same
+# SAC updates, at most 1000 reconstruction steps per epoch.
 encoder:
   hidden: [200, 200, 200]
   num_classes: 1              # K base tasks
@@ -39,7 +37,7 @@ encoder:
   context_length: 10          # T transitions
   learned_prior: false        # false: p(z|k) = N(k, prior_std^2)
   prior_std: 0.5
-  # variance_floor: 1e-7     # per transition (released); 1e-3 tried, no better (docs/results.md)
+  # variance_floor: 1e-7     # per transition (released) (docs/runs/cheetah_stationary_vel_floor_102k)
 decoder:
   hidden: [200, 200]
   # state_dims: 20            # leading next-state dims predicted (default: all)
@@ -54,41 +52,29 @@ reconstruction:
 sac:
   hidden: [300, 300, 300]
   lr: 3.0e-4
-  # The critics' Adam rate 1e-3 (3.3x the released 3e-4, the policy and the temperature
-  # keep 3e-4) up to 100k env steps, then down to 3e-4 by 180k: faster early like a fixed
-  # 1e-3, without its late collapse on one seed in three. Three training seeds' picks
-  # -23.0 / -18.8 / -21.3 (100 test episodes) against 3e-4 throughout -21.6 / -24.4 / -23.4
-  # (docs/runs/cheetah_stationary_vel_critic_lr_502k).
+  # The critics' Adam rate (the policy and the temperature keep lr): 1e-3 up to 100k env
+  # steps, then down to 3e-4 by 180k (docs/runs/cheetah_stationary_vel_critic_lr_502k).
   q_lr: 1.0e-3
   q_lr_final: 3.0e-4
   q_lr_anneal_steps: [100000, 180000]
   gamma: 0.99
   tau: 5.0e-3
   # SAC's target entropy from 0 to the released -6 (-action dimension) over 100k-180k env
-  # steps: ahead of -6 throughout at the end on both training seeds run (per-epoch mean
-  # over 150k-211k -43.2 / -97.5 against -67.5 / -110.9; behind over 100k-150k), and
-  # what weights/cheetah_stationary_vel was trained with (docs/results.md).
+  # steps (docs/runs/cheetah_stationary_vel_entropy_anneal_211k).
   target_entropy: 0
   target_entropy_final: -6
   target_entropy_anneal_steps: [100000, 180000]
 train:
-  epochs: 157                 # 502.4k env steps, 1 h 44 min on one core (Zen 5); the shipped
-                              # model is seed 1's epoch 153, picked on the training tasks
-                              # (select_model.sh)
+  epochs: 157                 # 502.4k env steps
   seed: 0
   threads: 2                  # SAC and ELBO updates: 1 or 2 threads, the same result
   buffer_capacity: 1000000
   collect_episodes: 16         # per epoch, each on a random training task (released: 40)
-  # deterministic_collect_episodes: 0  # of the 16 acting with the policy's mean; 8 tried:
-                              # better before 100k, worse after (docs/results.md)
-  # deterministic_collect_until_steps: 0  # env steps, 0: no limit; 8 of 16 until 100000
-                              # tried: better before 100k, a little behind at 502k
   sac_steps: 2000             # per epoch: 0.6 updates per env step (released: 0.25)
   sac_batch_size: 256
   checkpoint_every: 1         # epochs
   snapshot_buffer: true       # so that --resume continues with the same data
-  next_z: same                # SAC's target on the transition's own z: learned about twice as
-                              # fast here as next (docs/results.md); no goal changes in episodes
+  next_z: same                # SAC's target on the transition's own z (next: the next one's)
 eval:
   episodes: 5                 # on test tasks, with task switches and again without
   switching: {mode: time, min_interval_steps: 100, max_interval_steps: 200}

@@ -1,6 +1,5 @@
 # walker2d-stationary-vel: goal velocity U[0.5, 3] m/s, fixed for the episode.
 #   reward = -|v_x - v_goal| + alive_bonus - 1e-3 sum a^2, episode ends (done) when unhealthy
-#   (cemrl.md section 6 writes the bonus as +1; see alive_bonus below).
 # One format for both front ends: the launch files load this file as the node's private
 # parameters, the ROS-free tools read it with yaml-cpp. Units: SI.
 env:
@@ -11,9 +10,8 @@ env:
   direction_reward_weight: 1.0 # direction tasks: reward += weight * dir * v_x
   # reward += bonus every healthy step. 3 = tasks.high, as the released code's hopper
   # (alive bonus = task_max_velocity): standing still then never pays less than 0 per
-  # step, so falling early never pays more than moving. With 1 our hopper and walker
-  # learned to fall within a few dozen steps (46k and 2.8k steps); with 3 they hop and
-  # walk (docs/runs/*_alive3_*: 185k / 165k steps, about 270 of 800 steps per episode).
+  # step, so falling early never pays more than moving
+  # (docs/runs/walker2d_non_stationary_vel_alive3_392k).
   alive_bonus: 3.0
   contact_cost_weight: 0.0    # reward -= weight * sum(clip(cfrc_ext, -1, 1)^2)
   healthy_z_range: [0.8, 2.0] # m, torso height; healthy also needs |torso angle| < 1 rad
@@ -36,8 +34,8 @@ env:
     landmark_spacing: 3.0     # location trigger: m between landmarks
     landmark_jitter: 1.5      # m, U[0, jitter] added to each spacing
 
-# Learning (cemrl_train, trainer_node). Settings of the released code (cemrl.md sec. 7)
-# except the encoder width: 200 (as PEARL) instead of 10 x input.
+# Learning (cemrl_train, trainer_node). Settings of the released code (paper Sec. 5.6
+# links it) except the encoder width: 200 (PEARL's) instead of 10 x input.
 # One step is 0.008 s here (0.05 s for the cheetah): the trigger intervals, the eval
 # switching and settling windows are longer in steps so that they span similar times.
 encoder:

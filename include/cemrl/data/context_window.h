@@ -10,9 +10,7 @@ namespace cemrl {
 // the most recent in the last column, padding at the front).
 class ContextWindow {
  public:
-  // previous_reward: each column ends with the reward pushed before it since clear()
-  // (0 for the first), as the replay buffer's contexts (TransitionFeatures).
-  ContextWindow(int context_length, int obs_dim, int action_dim, bool previous_reward = false);
+  ContextWindow(int context_length, int obs_dim, int action_dim);
 
   // Episode start: the window empties.
   void clear();
@@ -33,7 +31,6 @@ class ContextWindow {
   int T_;
   TransitionFeatures layout_;
   int count_ = 0;
-  float last_reward_ = 0.0f;  // of the latest push since clear()
   Eigen::MatrixXf features_, mask_;
 };
 

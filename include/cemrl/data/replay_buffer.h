@@ -19,10 +19,7 @@ namespace cemrl {
 // no window is stored twice.
 class ReplayBuffer {
  public:
-  // previous_reward: the context features end with each transition's previous reward in
-  // its episode (TransitionFeatures); storage is the same either way.
-  ReplayBuffer(int capacity, int obs_dim, int action_dim, int latent_dim,
-               bool previous_reward = false);
+  ReplayBuffer(int capacity, int obs_dim, int action_dim, int latent_dim);
 
   // Appends one transition (never a reset marker). `episode` must identify the episode
   // uniquely across all sources feeding this buffer; `step` is the transition's step in
@@ -42,7 +39,7 @@ class ReplayBuffer {
   int obsDim() const { return obs_dim_; }
   int actionDim() const { return action_dim_; }
   int latentDim() const { return latent_dim_; }
-  // Encoder input per transition: [s, a, r, s'] (and the previous reward).
+  // Encoder input per transition: [s, a, r, s'].
   int featureDim() const { return layout_.dim(); }
   uint64_t totalAdded() const { return total_added_; }
 

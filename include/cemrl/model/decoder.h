@@ -17,7 +17,7 @@ struct DecoderConfig {
   int threads = 1;  // 2: the two MLPs side by side (the same result)
 };
 
-// The MDP decoder (cemrl.md section 3): two independent MLPs on [s, a, z], one for the
+// The MDP decoder (paper Sec. 5.5): two independent MLPs on [s, a, z], one for the
 // first state_dims dims of the next state, one for the reward. Only z needs an input
 // gradient: the encoder is trained through it.
 template <typename Scalar>

@@ -15,9 +15,6 @@ namespace cemrl {
 
 struct EncoderConfig {
   int input_dim = 47;                    // [s, a, r, s'] of one context transition
-  // The context features end with the previous reward (TransitionFeatures; input_dim
-  // counts it): read by whoever builds the features, not by the networks.
-  bool previous_reward = false;
   std::vector<int> hidden = {200, 200, 200};
   int num_classes = 1;                   // K base tasks
   int latent_dim = 1;                    // D
@@ -29,7 +26,7 @@ struct EncoderConfig {
   int threads = 1;
 };
 
-// The Gaussian-mixture task encoder (cemrl.md section 2). Every context transition n
+// The Gaussian-mixture task encoder (paper Sec. 5.4). Every context transition n
 // goes through one shared MLP whose output holds the class logits (K), the means (K*D)
 // and the variance pre-activations (K*D); the N <= T real transitions of a window are
 // fused: class probabilities averaged, per class and latent dim a product of Gaussian

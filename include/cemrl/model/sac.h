@@ -23,10 +23,6 @@ struct SacConfig {
   nn::Index latent_dim = 0;  // z; may be 0 (plain SAC)
   nn::Index action_dim = 0;
   std::vector<nn::Index> hidden_sizes = {300, 300, 300};  // policy and both critics
-  // LayerNorm (no gain or bias) after each of the critics' hidden layers, before the
-  // ReLU (nn::Mlp); the policy is left as it is. No parameters, so checkpoints keep
-  // their tensors; off in the released code.
-  bool critic_layer_norm = false;
   double policy_lr = 3e-4;
   double q_lr = 3e-4;
   double alpha_lr = 3e-4;

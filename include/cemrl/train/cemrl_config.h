@@ -16,7 +16,7 @@
 namespace cemrl {
 
 // Where the encoder's context comes from.
-//   Cemrl: the last T transitions of the running episode (zero-shot, cemrl.md sec. 1-5).
+//   Cemrl: the last T transitions of the running episode (zero-shot, paper Sec. 5.2).
 //   Pearl: the PEARL baseline (paper sec. 2.3): a set of T transitions drawn from the
 //          same task's earlier/other episodes, one posterior per episode, few-shot
 //          evaluation. Needs K = 1, a stationary environment and no z ablation.
@@ -26,7 +26,7 @@ std::string toString(ContextMode mode);
 // Throws std::invalid_argument naming the known modes.
 ContextMode contextModeFromString(const std::string& name);
 
-// The epoch loop (cemrl.md section 5).
+// The epoch loop (paper Sec. 5.6, Algorithm 1).
 struct TrainLoopConfig {
   int epochs = 100;
   uint64_t seed = 0;            // every random source of a run derives from it
@@ -35,16 +35,6 @@ struct TrainLoopConfig {
   int buffer_capacity = 1000000;
   int collect_episodes = 20;    // per epoch, each on a random training task
   int collect_steps = 0;        // steps per collection episode; 0: the env's episode length
-  // The first this many of each epoch's collection episodes act with the policy's mean
-  // (train.deterministic_collect_episodes), as evaluation and the nodes do, the rest with
-  // samples; 0 (released): all with samples. So the buffer holds the states the mean
-  // action leads to, and SAC learns what to do there. On cheetah-stationary-vel 8 of 16
-  // helped before 100k and hurt after, once the target entropy fell (docs/results.md).
-  int deterministic_collect_episodes = 0;
-  // Episodes that start at or past this many env steps all sample
-  // (train.deterministic_collect_until_steps; 0: no limit), so the mean-action episodes
-  // can be kept to a run's wide-policy phase.
-  uint64_t deterministic_collect_until_steps = 0;
   int sac_steps = 2000;         // per epoch
   int sac_batch_size = 256;
   int checkpoint_every = 1;     // epochs
@@ -56,16 +46,8 @@ struct TrainLoopConfig {
   // z of the next state in SAC's target (train.next_z): true ("same", the default) the
   // transition's own z, so that one target never mixes two windows' codes (wrong only on
   // the one step where the task changed); false ("next") the stored z of the next
-  // transition, what the policy acts on there. "same" learned about twice as fast on all
-  // three cheetah tasks (docs/results.md).
+  // transition, what the policy acts on there.
   bool same_next_z = true;
-  // Transitions per SAC target (train.n_step): 1 the released one-step target, n > 1
-  // n-step returns within the episode (sac_batch_builder.h).
-  int n_step = 1;
-  // SAC's targets on rewards less the replay buffer's mean reward (train.reward_centering;
-  // sac_batch_builder.h). Only for envs without terminal states, where a constant shift
-  // leaves the optimal policy as it is; the trainer refuses it otherwise.
-  bool reward_centering = false;
 };
 
 // Evaluation: deterministic policy, zero context at start, online z every tick.

@@ -33,7 +33,7 @@ struct EpochLog {
   double epoch_seconds = 0.0;
 };
 
-// The CEMRL epoch loop (cemrl.md section 5): collect with the stochastic policy and
+// The CEMRL epoch loop (paper Sec. 5.6, Algorithm 1): collect with the stochastic policy and
 // online z, refit the normaliser, train encoder and decoder, relabel the buffer, SAC
 // updates, evaluate. Everything random derives from config.train.seed, so a run is a
 // function of its config (and, when resumed, of the checkpoint it resumed from).

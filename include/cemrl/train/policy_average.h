@@ -9,9 +9,7 @@ namespace cemrl {
 // Sets `target`'s policy weights to the mean of the policies in `models` (target may be
 // one of them); the encoder, normaliser, decoder and critics stay target's own.
 // Why: late in a run the deterministic policy's return moves a lot from one epoch to the
-// next (cheetah-stationary-vel: -33 to -111 over 100 test episodes in its last 20
-// epochs); a mean of the last few epochs' policies is one way to smooth that (better
-// than each epoch on one run, worse on another: docs/results.md). Throws
+// next; a mean of the last few epochs' policies is one way to smooth that. Throws
 // std::invalid_argument for no models or a model of another config (its networks and
 // its z would not be the target's).
 void averagePolicies(CemrlModel& target, const std::vector<const CemrlModel*>& models);

@@ -42,7 +42,7 @@ struct ReconstructionStats {
 };
 
 // Trains encoder and decoder jointly by minimising -ELBO on batches of buffer
-// transitions with their contexts (cemrl.md section 3). A fixed share of the episodes
+// transitions with their contexts (paper Sec. 5.3-5.5). A fixed share of the episodes
 // (by a hash of the episode id, so the split is stable as the buffer grows) is held out
 // for validation; training stops after `patience` steps without a better validation
 // loss and restores the best parameters. The state and reward terms are re-weighted

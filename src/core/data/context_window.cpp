@@ -6,9 +6,8 @@
 
 namespace cemrl {
 
-ContextWindow::ContextWindow(int context_length, int obs_dim, int action_dim,
-                             bool previous_reward)
-    : T_(context_length), layout_{obs_dim, action_dim, previous_reward} {
+ContextWindow::ContextWindow(int context_length, int obs_dim, int action_dim)
+    : T_(context_length), layout_{obs_dim, action_dim} {
   if (T_ < 1) throw std::invalid_argument("ContextWindow: context length must be >= 1");
   features_ = Eigen::MatrixXf::Zero(featureDim(), T_);
   mask_ = Eigen::MatrixXf::Zero(T_, 1);
@@ -16,7 +15,6 @@ ContextWindow::ContextWindow(int context_length, int obs_dim, int action_dim,
 
 void ContextWindow::clear() {
   count_ = 0;
-  last_reward_ = 0.0f;
   features_.setZero();
   mask_.setZero();
 }
@@ -37,8 +35,7 @@ void ContextWindow::push(const Eigen::Ref<const Eigen::VectorXf>& state,
   // Shift left by one column (T is small, 10-32): cheaper than index juggling later.
   for (int k = 0; k + 1 < T_; ++k) features_.col(k) = features_.col(k + 1);
   for (int k = 0; k + 1 < T_; ++k) mask_(k, 0) = mask_(k + 1, 0);
-  layout_.write(features_.col(T_ - 1), state, action, reward, next_state, last_reward_);
-  last_reward_ = reward;
+  layout_.write(features_.col(T_ - 1), state, action, reward, next_state);
   mask_(T_ - 1, 0) = 1.0f;
   if (count_ < T_) ++count_;
 }

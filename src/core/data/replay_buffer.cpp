@@ -7,13 +7,12 @@
 
 namespace cemrl {
 
-ReplayBuffer::ReplayBuffer(int capacity, int obs_dim, int action_dim, int latent_dim,
-                           bool previous_reward)
+ReplayBuffer::ReplayBuffer(int capacity, int obs_dim, int action_dim, int latent_dim)
     : capacity_(capacity),
       obs_dim_(obs_dim),
       action_dim_(action_dim),
       latent_dim_(latent_dim),
-      layout_{obs_dim, action_dim, previous_reward} {
+      layout_{obs_dim, action_dim} {
   if (capacity < 1 || obs_dim < 1 || action_dim < 1 || latent_dim < 1) {
     throw std::invalid_argument("ReplayBuffer: capacity and dimensions must be >= 1");
   }
@@ -129,10 +128,7 @@ void ReplayBuffer::sample(int count, std::mt19937_64& rng, std::vector<int>& slo
 
 template <typename Col>
 void ReplayBuffer::writeFeature(int s, Col&& out) const {
-  // A predecessor overwritten in the ring reads as the episode's start, like its context.
-  const int p = layout_.previous_reward ? previousLink(s) : -1;
-  layout_.write(out, states_.col(s), actions_.col(s), rewards_[s], next_states_.col(s),
-                p >= 0 ? rewards_[p] : 0.0f);
+  layout_.write(out, states_.col(s), actions_.col(s), rewards_[s], next_states_.col(s));
 }
 
 void ReplayBuffer::gatherContexts(const std::vector<int>& slots, int T, Eigen::MatrixXf& features,

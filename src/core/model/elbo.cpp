@@ -22,7 +22,7 @@ ElboTerms Elbo<Scalar>::compute(GmmEncoder<Scalar>& encoder, Decoder<Scalar>& de
   const int K = encoder.config().num_classes;
   const Eigen::Index B = mask.cols();
   // The targets are the encoder's features (the decoder reads their first 2O + A + 1 rows).
-  if (targets.rows() != TransitionFeatures{O, A, encoder.config().previous_reward}.dim() ||
+  if (targets.rows() != TransitionFeatures{O, A}.dim() ||
       targets.cols() != B || eps.rows() != K * D ||
       eps.cols() != B || encoder.config().latent_dim != D) {
     throw std::invalid_argument("Elbo::compute: targets/eps do not fit the models");

@@ -68,8 +68,8 @@ Sac<Scalar>::Sac(const SacConfig& config, std::mt19937_64&& init_rng)
       target_entropy_(static_cast<Scalar>(config.initialTargetEntropy())),
       // Initialisation order fixes the rng stream: policy, Q1, Q2.
       policy_(widths(o_ + d_, config.hidden_sizes, 2 * a_), init_rng),
-      q1_(widths(o_ + d_ + a_, config.hidden_sizes, 1), init_rng, config.critic_layer_norm),
-      q2_(widths(o_ + d_ + a_, config.hidden_sizes, 1), init_rng, config.critic_layer_norm),
+      q1_(widths(o_ + d_ + a_, config.hidden_sizes, 1), init_rng),
+      q2_(widths(o_ + d_ + a_, config.hidden_sizes, 1), init_rng),
       target_q1_(q1_),
       target_q2_(q2_),
       log_alpha_(Mat::Constant(1, 1, static_cast<Scalar>(config.initial_log_alpha))),
@@ -248,22 +248,17 @@ const typename Sac<Scalar>::Mat& Sac<Scalar>::actionGradient(const nn::Mlp<Scala
   // Mlp::backward's input-gradient chain without its weight-gradient products (about
   // 11 % of an update at 3 x 300) and without touching the critic's grad buffers:
   // dx_i = W_i^T g, then the ReLU mask of the layer below (its input > 0, as nn::ReLU
-  // takes the derivative at 0 as 0) and, with critic_layer_norm, that layer's
-  // LayerNorm backward (the masked product then waits in buffers[n + i]). Layer 0 only
-  // for the action columns.
+  // takes the derivative at 0 as 0). Layer 0 only for the action columns.
   const auto& layers = critic.layers();
   const std::size_t n = layers.size();
-  const bool norm = critic.hasLayerNorm();
-  buffers.resize(norm ? 2 * n : n);
+  buffers.resize(n);
   const Mat* g = &dq;
   for (std::size_t i = n; i-- > 0;) {
     Mat& dx = buffers[i];
     if (i > 0) {
-      Mat& masked = norm ? buffers[n + i] : dx;
-      masked.resize(layers[i].inFeatures(), dq.cols());
-      nn::gemm<Scalar>(masked, layers[i].weight(), true, *g, false, false);
-      masked = (critic.activationInput(i - 1).array() > Scalar(0)).select(masked.array(), Scalar(0));
-      if (norm) critic.layerNorm(i - 1).backwardInto(masked, dx);
+      dx.resize(layers[i].inFeatures(), dq.cols());
+      nn::gemm<Scalar>(dx, layers[i].weight(), true, *g, false, false);
+      dx = (critic.activationInput(i - 1).array() > Scalar(0)).select(dx.array(), Scalar(0));
     } else {
       dx.resize(a_, dq.cols());
       nn::gemm<Scalar>(dx, layers[0].weight().rightCols(a_), true, *g, false, false);

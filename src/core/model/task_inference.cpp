@@ -9,8 +9,7 @@ TaskInference::TaskInference(GmmEncoder<float>& encoder, const Normalizer& norma
                              int obs_dim, int action_dim)
     : encoder_(encoder),
       normalizer_(normalizer),
-      window_(encoder.config().context_length, obs_dim, action_dim,
-              encoder.config().previous_reward),
+      window_(encoder.config().context_length, obs_dim, action_dim),
       hidden_(Eigen::MatrixXf::Zero(encoder.lastHiddenWidth(), window_.capacity())) {}
 
 void TaskInference::reset() {

@@ -8,7 +8,7 @@
 namespace cemrl::nn {
 
 template <typename Scalar>
-Mlp<Scalar>::Mlp(const std::vector<Index>& widths, std::mt19937_64& rng, bool layer_norm)
+Mlp<Scalar>::Mlp(const std::vector<Index>& widths, std::mt19937_64& rng)
     : widths_(widths) {
   if (widths.size() < 2) throwShape("Mlp", "needs at least {in, out} widths, got " +
                                                std::to_string(widths.size()));
@@ -25,13 +25,8 @@ Mlp<Scalar>::Mlp(const std::vector<Index>& widths, std::mt19937_64& rng, bool la
       l.initBiasUniform(rng, Scalar(kLastLayerInit));
     }
   }
-  if (layer_norm) {
-    norms_.resize(n - 1);
-    relus_.resize(n - 1);
-  } else {
-    hidden_.resize(n - 1);
-    masked_.resize(n - 1);
-  }
+  hidden_.resize(n - 1);
+  masked_.resize(n - 1);
 }
 
 template <typename Scalar>
@@ -39,20 +34,11 @@ const typename Mlp<Scalar>::Mat& Mlp<Scalar>::forward(const ConstRef<Scalar>& x)
   if (x.rows() != inFeatures())
     requireShape("Mlp", "input", x.rows(), x.cols(), inFeatures(), -1);
   const std::size_t n = linears_.size();
-  if (norms_.empty()) {
-    // Each hidden Linear writes its ReLU's output into hidden_, which the next layer reads
-    // in place and gets back in backward (forwardUncached): no copies.
-    const Mat* h = &linears_[0].forward(x, n > 1 ? &hidden_[0] : nullptr);
-    for (std::size_t i = 1; i < n; ++i)
-      h = &linears_[i].forwardUncached(hidden_[i - 1], i + 1 < n ? &hidden_[i] : nullptr);
-    return *h;
-  }
-  const Mat* h = &linears_[0].forward(x);
-  for (std::size_t i = 0; i < relus_.size(); ++i) {
-    h = &norms_[i].forward(*h);
-    h = &relus_[i].forward(*h);
-    h = &linears_[i + 1].forward(*h);
-  }
+  // Each hidden Linear writes its ReLU's output into hidden_, which the next layer reads
+  // in place and gets back in backward (forwardUncached): no copies.
+  const Mat* h = &linears_[0].forward(x, n > 1 ? &hidden_[0] : nullptr);
+  for (std::size_t i = 1; i < n; ++i)
+    h = &linears_[i].forwardUncached(hidden_[i - 1], i + 1 < n ? &hidden_[i] : nullptr);
   return *h;
 }
 
@@ -63,21 +49,12 @@ const typename Mlp<Scalar>::Mat& Mlp<Scalar>::backward(const ConstRef<Scalar>& d
     requireShape("Mlp", "output gradient", dy.rows(), dy.cols(), outFeatures(), output().cols());
   const std::size_t n = linears_.size();
   if (n == 1) return linears_[0].backward(dy, input_grad);
-  if (norms_.empty()) {
-    const Mat* g = &linears_[n - 1].backwardWithInput(dy, hidden_[n - 2]);
-    for (std::size_t i = n - 1; i-- > 0;) {
-      // nn::ReLU's backward: the derivative at 0 taken as 0.
-      masked_[i] = (linears_[i].output().array() > Scalar(0)).select(g->array(), Scalar(0));
-      g = i > 0 ? &linears_[i].backwardWithInput(masked_[i], hidden_[i - 1])
-                : &linears_[0].backward(masked_[i], input_grad);
-    }
-    return *g;
-  }
-  const Mat* g = &linears_.back().backward(dy);
-  for (std::size_t i = relus_.size(); i-- > 0;) {
-    g = &relus_[i].backward(*g);
-    g = &norms_[i].backward(*g);
-    g = &linears_[i].backward(*g, i > 0 || input_grad);
+  const Mat* g = &linears_[n - 1].backwardWithInput(dy, hidden_[n - 2]);
+  for (std::size_t i = n - 1; i-- > 0;) {
+    // nn::ReLU's backward: the derivative at 0 taken as 0.
+    masked_[i] = (linears_[i].output().array() > Scalar(0)).select(g->array(), Scalar(0));
+    g = i > 0 ? &linears_[i].backwardWithInput(masked_[i], hidden_[i - 1])
+              : &linears_[0].backward(masked_[i], input_grad);
   }
   return *g;
 }

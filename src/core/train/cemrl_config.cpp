@@ -63,6 +63,16 @@ StepSchedule readSchedule(ConfigReader& sac, const std::string& name, bool posit
   return schedule;
 }
 
+// Options that were tried, did not help and were taken out (their runs pages under
+// docs/runs/ keep the record). A config that still names one is refused, whatever the
+// value: read silently, an old config that turned one on would now train something else.
+void refuseRemoved(ConfigReader& section, const std::string& where, const std::string& key) {
+  if (section.child(key)) {
+    throw std::invalid_argument("config: " + where + "." + key +
+                                " was removed (it did not help; see docs/runs/); delete the key");
+  }
+}
+
 }  // namespace
 
 std::string toString(ContextMode mode) { return mode == ContextMode::Pearl ? "pearl" : "cemrl"; }
@@ -90,9 +100,9 @@ CemrlConfig CemrlConfig::fromYaml(const YAML::Node& root) {
   c.encoder.learned_prior = enc.get("learned_prior", c.encoder.learned_prior);
   c.encoder.prior_std = enc.get("prior_std", c.encoder.prior_std);
   c.encoder.variance_floor = enc.get("variance_floor", c.encoder.variance_floor);
-  c.encoder.previous_reward = enc.get("previous_reward", c.encoder.previous_reward);
+  refuseRemoved(enc, "encoder", "previous_reward");
   enc.finish();
-  c.encoder.input_dim = TransitionFeatures{obs, act, c.encoder.previous_reward}.dim();
+  c.encoder.input_dim = TransitionFeatures{obs, act}.dim();
   require(c.encoder.num_classes >= 1 && c.encoder.num_classes <= kMaxClasses &&
               c.encoder.latent_dim >= 1 && c.encoder.latent_dim <= kMaxLatent &&
               c.encoder.context_length >= 1 && c.encoder.context_length <= kMaxContext,
@@ -155,7 +165,7 @@ CemrlConfig CemrlConfig::fromYaml(const YAML::Node& root) {
     c.sac.target_entropy = sac.get("target_entropy", 0.0);
   }
   c.sac.initial_log_alpha = sac.get("initial_log_alpha", c.sac.initial_log_alpha);
-  c.sac.critic_layer_norm = sac.get("critic_layer_norm", c.sac.critic_layer_norm);
+  refuseRemoved(sac, "sac", "critic_layer_norm");
   c.entropy_schedule = readSchedule(sac, "target_entropy", false);
   c.q_lr_schedule = readSchedule(sac, "q_lr", true);
   sac.finish();
@@ -172,11 +182,6 @@ CemrlConfig CemrlConfig::fromYaml(const YAML::Node& root) {
   t.buffer_capacity = tr.get("buffer_capacity", t.buffer_capacity);
   t.collect_episodes = tr.get("collect_episodes", t.collect_episodes);
   t.collect_steps = tr.get("collect_steps", t.collect_steps);
-  t.deterministic_collect_episodes =
-      tr.get("deterministic_collect_episodes", t.deterministic_collect_episodes);
-  const auto until = tr.get("deterministic_collect_until_steps", int64_t{0});
-  require(until >= 0, "train.deterministic_collect_until_steps must be >= 0 (0: no limit)");
-  t.deterministic_collect_until_steps = static_cast<uint64_t>(until);
   t.sac_steps = tr.get("sac_steps", t.sac_steps);
   t.sac_batch_size = tr.get("sac_batch_size", t.sac_batch_size);
   t.checkpoint_every = tr.get("checkpoint_every", t.checkpoint_every);
@@ -188,20 +193,16 @@ CemrlConfig CemrlConfig::fromYaml(const YAML::Node& root) {
   require(next_z == "next" || next_z == "same",
           "train.next_z must be next or same, got '" + next_z + "'");
   t.same_next_z = next_z == "same";
-  t.n_step = tr.get("n_step", t.n_step);
-  require(t.n_step >= 1 && t.n_step <= 100, "train.n_step must be in [1, 100]");
-  t.reward_centering = tr.get("reward_centering", t.reward_centering);
+  for (const char* key : {"n_step", "reward_centering", "deterministic_collect_episodes",
+                          "deterministic_collect_until_steps"}) {
+    refuseRemoved(tr, "train", key);
+  }
   tr.finish();
   require(t.threads == 1 || t.threads == 2, "train.threads must be 1 or 2");
   require(t.epochs >= 0 && t.buffer_capacity >= 1 && t.buffer_capacity <= kMaxBufferCapacity &&
               t.collect_episodes >= 0 && t.collect_steps >= 0 && t.sac_steps >= 0 &&
               t.sac_batch_size >= 1 && t.sac_batch_size <= kMaxBatch && t.checkpoint_every >= 1,
           "train: counts must be >= 0 (buffer_capacity, sac_batch_size, checkpoint_every >= 1)");
-  require(t.deterministic_collect_episodes >= 0 &&
-              t.deterministic_collect_episodes <= t.collect_episodes,
-          "train.deterministic_collect_episodes must be in [0, collect_episodes]");
-  require(t.deterministic_collect_episodes == 0 || t.context_mode == ContextMode::Cemrl,
-          "train.deterministic_collect_episodes: pearl mode collects with posterior samples only");
   require(t.pearl_episodes_per_task >= 1 && t.pearl_episodes_per_task <= kMaxContext,
           "train.pearl_episodes_per_task must be in [1, " + std::to_string(kMaxContext) + "]");
   c.sac.seed = t.seed;

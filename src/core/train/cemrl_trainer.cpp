@@ -60,19 +60,10 @@ CemrlTrainer::CemrlTrainer(const CemrlConfig& config, std::string out_dir)
       model_(std::make_unique<CemrlModel>(config)),
       rng_(config.train.seed),
       ablation_(runAblation(config)),
-      batch_builder_({config.train.n_step, config.sac.gamma, config.train.same_next_z}) {
+      batch_builder_({config.train.same_next_z}) {
   env_ = std::make_unique<Environment>(config.env);
-  if (config.train.reward_centering && env_->canTerminate()) {
-    // With terminal states a constant shift changes what is optimal: a negative mean
-    // would pay the robot to fall early.
-    throw std::invalid_argument(
-        "train.reward_centering: " + config.env.robot +
-        " ends episodes in terminal states (env.terminate_when_unhealthy), where shifting "
-        "rewards changes the optimal policy; set it false or turn reward_centering off");
-  }
   buffer_ = std::make_unique<ReplayBuffer>(config.train.buffer_capacity, env_->observationDim(),
-                                           env_->actionDim(), config.encoder.latent_dim,
-                                           config.encoder.previous_reward);
+                                           env_->actionDim(), config.encoder.latent_dim);
   reconstruction_ = std::make_unique<ReconstructionTrainer>(
       config.reconstruction, model_->encoder(), model_->decoder());
   if (pearl()) reconstruction_->setPearlContext(&pearl_context_);
@@ -146,16 +137,13 @@ double CemrlTrainer::collect(int episodes, int steps) {
     // Episode seeds are a function of the run seed and the episode number.
     const Transition* t = &env_->reset(config_.train.seed * 1000003ULL + episode);
     inference.reset();
-    const uint64_t until = config_.train.deterministic_collect_until_steps;
-    const bool deterministic = e < config_.train.deterministic_collect_episodes &&
-                               (until == 0 || model_->env_steps < until);
     double episode_return = 0;
     for (int k = 0; k < steps && !env_->episodeOver(); ++k) {
       obs_z.topRows(O) = t->next_state.cast<float>();
       obs_z.bottomRows(D) = inference.infer().z;
       task[0] = static_cast<float>(env_->currentTask().params[0]);
       ablation_.apply(obs_z.bottomRows(D), task);
-      action = model_->sac().act(obs_z, deterministic, rng_).cast<double>();
+      action = model_->sac().act(obs_z, false, rng_).cast<double>();
       t = &env_->step(action);
       episode_return += t->reward;
       if (t->diverged) break;  // its next_state is not a real successor: drop it
@@ -175,11 +163,6 @@ double CemrlTrainer::collect(int episodes, int steps) {
 SacLosses CemrlTrainer::trainSac(int steps) {
   SacLosses last;
   const int B = config_.train.sac_batch_size;
-  if (config_.train.reward_centering && buffer_->size() > 0) {
-    // From the buffer alone, so that a resumed run finds the same offset.
-    batch_builder_.setRewardOffset(static_cast<float>(
-        buffer_->rewards().head(buffer_->size()).cast<double>().mean()));
-  }
   if (config_.entropy_schedule.active()) {
     // From the steps collected, which the checkpoint keeps: a resumed run repeats it.
     model_->sac().setTargetEntropy(static_cast<float>(
@@ -392,8 +375,7 @@ void CemrlTrainer::resume() {
   const auto buffer_total = static_cast<uint64_t>(full.integer("trainer.buffer_total"));
   auto buffer = std::make_unique<ReplayBuffer>(config_.train.buffer_capacity,
                                                env_->observationDim(), env_->actionDim(),
-                                               config_.encoder.latent_dim,
-                                               config_.encoder.previous_reward);
+                                               config_.encoder.latent_dim);
   if (config_.train.snapshot_buffer) {
     if (full.has(kBufferSection)) {
       try {

@@ -32,7 +32,7 @@ FewShotStats FewShotEvaluator::run(int tasks, int episodes_per_task, uint64_t se
   env.setTaskSplit(TaskSplit::Test);
   const int O = env.observationDim(), A = env.actionDim(), D = config_.encoder.latent_dim;
   const int T = config_.encoder.context_length;
-  const TransitionFeatures layout{O, A, config_.encoder.previous_reward};
+  const TransitionFeatures layout{O, A};
   const int F = layout.dim();
   GmmEncoder<float>& encoder = model_.encoder();
   Eigen::MatrixXf obs_z(O + D, 1);
@@ -75,7 +75,6 @@ FewShotStats FewShotEvaluator::run(int tasks, int episodes_per_task, uint64_t se
 
       current.clear();
       double episode_return = 0;
-      float previous_reward = 0.0f;  // of the episode's last context transition
       while (!env.episodeOver()) {
         obs_z.topRows(O) = t->next_state.cast<float>();
         obs_z.bottomRows(D) = belief.z;
@@ -89,10 +88,8 @@ FewShotStats FewShotEvaluator::run(int tasks, int episodes_per_task, uint64_t se
         }
         if (t->diverged) continue;  // not a real successor: never context
         Eigen::VectorXf f(F);
-        const auto reward = static_cast<float>(t->reward);
-        layout.write(f, t->state.cast<float>(), t->action.cast<float>(), reward,
-                     t->next_state.cast<float>(), previous_reward);
-        previous_reward = reward;
+        layout.write(f, t->state.cast<float>(), t->action.cast<float>(),
+                     static_cast<float>(t->reward), t->next_state.cast<float>());
         current.push_back(std::move(f));
       }
       // Only now does this episode become context, for the episodes after it.

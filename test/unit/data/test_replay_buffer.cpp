@@ -67,33 +67,17 @@ TEST(ReplayBuffer, RingOverwriteNeverGivesStaleContext) {
   EXPECT_EQ(buffer.contextLength(newest, 10), 5);
 }
 
-// encoder.previous_reward: the trainer's contexts and the acting window must agree entry
-// for entry, or the encoder acts on features it never trained on.
-TEST(ReplayBuffer, PreviousRewardEndsEachFeatureAsTheActingWindowHasIt) {
-  ReplayBuffer plain(100, 2, 1, 1), buffer(100, 2, 1, 1, true);
-  for (ReplayBuffer* b : {&plain, &buffer}) {
-    addEpisode(*b, 1, 5);
-    addEpisode(*b, 2, 6);
-  }
-  ASSERT_EQ(buffer.featureDim(), plain.featureDim() + 1);
-  const int last = buffer.featureDim() - 1;
+// The trainer's contexts and the acting window must agree entry for entry, or the
+// encoder acts on features it never trained on.
+TEST(ReplayBuffer, ContextsAreWhatTheActingWindowHolds) {
+  ReplayBuffer buffer(100, 2, 1, 1);
+  addEpisode(buffer, 1, 5);
+  addEpisode(buffer, 2, 6);
   const int T = 3;
   const std::vector<int> slots = {6, 9};  // episode 2 steps 2 and 5
-  Eigen::MatrixXf features, mask, plain_features, plain_mask;
+  Eigen::MatrixXf features, mask;
   buffer.gatherContexts(slots, T, features, mask);
-  plain.gatherContexts(slots, T, plain_features, plain_mask);
-  EXPECT_EQ(mask, plain_mask);
-  EXPECT_EQ(features.topRows(last), plain_features);  // every other entry as without it
-  // Step 1's predecessor is no transition of its episode (episode 1 ends before it).
-  EXPECT_EQ(features(last, 0 * T + 2), 0.0f);
-  // Steps 2, 3, 4: the rewards of steps 1, 2, 3; step 2's lies outside the window.
-  for (int k = 0; k < T; ++k) EXPECT_EQ(features(last, 1 * T + k), code(2, 1 + k));
-  Eigen::MatrixXf own;
-  buffer.gatherFeatures({5, 9}, own);
-  EXPECT_EQ(own(last, 0), 0.0f);
-  EXPECT_EQ(own(last, 1), code(2, 4));
-
-  ContextWindow window(T, 2, 1, true);
+  ContextWindow window(T, 2, 1);
   ASSERT_EQ(window.featureDim(), buffer.featureDim());
   auto push = [&](int step) {
     const float c = code(2, step);
@@ -102,19 +86,10 @@ TEST(ReplayBuffer, PreviousRewardEndsEachFeatureAsTheActingWindowHasIt) {
   };
   push(1);
   EXPECT_EQ(window.features(), features.middleCols(0, T));
+  EXPECT_EQ(window.mask(), mask.col(0));
   for (int step = 2; step <= 4; ++step) push(step);
   EXPECT_EQ(window.features(), features.middleCols(T, T));
-  window.clear();  // a new episode: the first transition has no previous reward
-  push(1);
-  EXPECT_EQ(window.features()(last, T - 1), 0.0f);
-
-  // A predecessor overwritten in the ring reads as the episode's start.
-  ReplayBuffer ring(8, 2, 1, 1, true);
-  addEpisode(ring, 1, 6);
-  addEpisode(ring, 2, 6);  // the oldest left is episode 1 step 5
-  ring.gatherFeatures({ring.slot(0), ring.slot(1)}, own);
-  EXPECT_EQ(own(last, 0), 0.0f);
-  EXPECT_EQ(own(last, 1), code(1, 5));
+  EXPECT_EQ(window.mask(), mask.col(1));
 }
 
 TEST(ReplayBuffer, GapsInAnEpisodeCutTheWindow) {

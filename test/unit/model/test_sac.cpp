@@ -58,9 +58,8 @@ SacBatch<Scalar> randomBatch(const SacConfig& c, Index b, std::mt19937_64& rng) 
   return batch;
 }
 
-SacConfig smallConfig(std::uint64_t seed, bool critic_layer_norm = false) {
+SacConfig smallConfig(std::uint64_t seed) {
   SacConfig c;
-  c.critic_layer_norm = critic_layer_norm;
   c.obs_dim = 3;
   c.latent_dim = 2;
   c.action_dim = 2;
@@ -182,14 +181,9 @@ void enlargeLastLayers(Sac<double>& agent, std::mt19937_64& rng) {
 }  // namespace
 
 TEST(SacGradient, ActorLossMatchesFiniteDifferences) {
-  for (bool layer_norm : {false, true})
   for (double alpha : {0.0, 0.7}) {  // 0: the critic path alone
     SCOPED_TRACE(alpha);
-    SCOPED_TRACE(layer_norm ? "critic layer norm" : "plain critics");
-    Sac<double> agent(smallConfig(11, layer_norm));
-    ASSERT_EQ(agent.q1().hasLayerNorm(), layer_norm);
-    ASSERT_EQ(agent.targetQ2().hasLayerNorm(), layer_norm);
-    ASSERT_FALSE(agent.policy().hasLayerNorm());
+    Sac<double> agent(smallConfig(11));
     std::mt19937_64 rng(12);
     enlargeLastLayers(agent, rng);
     const Index b = 6;
@@ -237,9 +231,7 @@ TEST(SacGradient, ActorLossMatchesFiniteDifferences) {
 }
 
 TEST(SacGradient, CriticLossMatchesFiniteDifferences) {
-  for (bool layer_norm : {false, true}) {
-  SCOPED_TRACE(layer_norm ? "critic layer norm" : "plain critics");
-  Sac<double> agent(smallConfig(13, layer_norm));
+  Sac<double> agent(smallConfig(13));
   std::mt19937_64 rng(14);
   enlargeLastLayers(agent, rng);
   const SacBatch<double> batch = randomBatch<double>(agent.config(), 6, rng);
@@ -262,7 +254,6 @@ TEST(SacGradient, CriticLossMatchesFiniteDifferences) {
     for (std::size_t k = 0; k < params->size(); ++k)
       EXPECT_LT(cemrl::nn::gradientError(analytic[k], numeric[k]), kGradTol) << "tensor " << k;
     EXPECT_GT(gradNorm(numeric), 1e-2);
-  }
   }
 }
 
@@ -401,13 +392,12 @@ TEST(SacUpdate, TwoThreadsGiveTheSameBitsAsOne) {
     int updates;
   };
   SacConfig small = smallConfig(31);
-  SacConfig small_norm = smallConfig(33, true);
   SacConfig cheetah;
   cheetah.obs_dim = 20;
   cheetah.latent_dim = 1;
   cheetah.action_dim = 6;
   cheetah.seed = 32;
-  for (const Shape& shape : {Shape{small, 16, 30}, Shape{small_norm, 16, 30}, Shape{cheetah, 256, 4}}) {
+  for (const Shape& shape : {Shape{small, 16, 30}, Shape{cheetah, 256, 4}}) {
     auto run = [&](int threads, std::vector<SacLosses>& losses) {
       SacConfig c = shape.config;
       c.threads = threads;
@@ -548,17 +538,14 @@ TEST(SacAct, DeterministicIsTanhOfPolicyMeanAndSamplesAreBounded) {
 // ------------------------------------------------------------------ no allocation
 
 TEST(SacNoAllocation, UpdateAndActAtConstantBatchSize) {
-  for (bool layer_norm : {false, true})
   for (int threads : {1, 2}) {
   SCOPED_TRACE(threads);
-  SCOPED_TRACE(layer_norm ? "critic layer norm" : "plain critics");
   // The CEMRL cheetah shape: obs 20, z 1, action 6, 3 x 300, batch 256, float.
   SacConfig c;
   c.obs_dim = 20;
   c.latent_dim = 1;
   c.action_dim = 6;
   c.threads = threads;
-  c.critic_layer_norm = layer_norm;
   Sac<float> agent(c);
   std::mt19937_64 rng(25);
   const SacBatch<float> batch = randomBatch<float>(c, 256, rng);
@@ -613,7 +600,7 @@ double meanFinalDistance(Policy&& policy, std::uint64_t seed, Index episodes) {
   return (x - goal).cwiseAbs().mean();
 }
 
-PointMassResult trainPointMass(std::uint64_t seed, bool critic_layer_norm = false) {
+PointMassResult trainPointMass(std::uint64_t seed) {
   const auto start = std::chrono::steady_clock::now();
   SacConfig c;
   c.obs_dim = 1;
@@ -623,7 +610,6 @@ PointMassResult trainPointMass(std::uint64_t seed, bool critic_layer_norm = fals
   c.gamma = 0.9;  // 15-step episodes: a short horizon suffices and learns faster
   c.policy_lr = c.q_lr = c.alpha_lr = 1e-3;
   c.seed = seed;
-  c.critic_layer_norm = critic_layer_norm;
   Sac<float> agent(c);
   std::mt19937_64 rng(seed * 1000 + 1);
 
@@ -694,24 +680,4 @@ TEST(SacLearning, PointMassReachesGoalGivenAsZ) {
   std::printf("point mass: trained %.4f, random %.4f, %.1f s\n", r.trained, r.random, r.seconds);
   EXPECT_LT(r.trained, 0.05);
   EXPECT_LT(r.trained, 0.25 * r.random);
-}
-
-TEST(SacLearning, PointMassWithLayerNormCriticsReachesGoal) {
-  const PointMassResult r = trainPointMass(1, true);
-  std::printf("point mass, critic layer norm: trained %.4f, random %.4f, %.1f s\n", r.trained,
-              r.random, r.seconds);
-  EXPECT_LT(r.trained, 0.05);
-  EXPECT_LT(r.trained, 0.25 * r.random);
-}
-
-// Flakiness check over seeds (run with --gtest_also_run_disabled_tests).
-TEST(SacLearning, DISABLED_PointMassManySeeds) {
-  for (bool layer_norm : {false, true})
-  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
-    const PointMassResult r = trainPointMass(seed, layer_norm);
-    std::printf("%s seed %2llu: trained %.4f, random %.4f, %.1f s\n", layer_norm ? "norm" : "plain",
-                static_cast<unsigned long long>(seed), r.trained, r.random, r.seconds);
-    EXPECT_LT(r.trained, 0.05) << seed;
-    EXPECT_LT(r.trained, 0.25 * r.random) << seed;
-  }
 }

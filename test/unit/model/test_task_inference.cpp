@@ -23,10 +23,9 @@ namespace {
 
 constexpr int kObs = 6, kAction = 3;
 
-EncoderConfig tickConfig(int T, std::vector<int> hidden, bool previous_reward = false) {
+EncoderConfig tickConfig(int T, std::vector<int> hidden) {
   EncoderConfig c;
-  c.previous_reward = previous_reward;
-  c.input_dim = TransitionFeatures{kObs, kAction, previous_reward}.dim();
+  c.input_dim = TransitionFeatures{kObs, kAction}.dim();
   c.hidden = std::move(hidden);
   c.num_classes = 2;
   c.latent_dim = 2;
@@ -82,10 +81,9 @@ Tick randomTick(std::mt19937_64& rng) {
   return t;
 }
 
-void checkAgainstWholeWindow(int T, std::vector<int> hidden, bool exact,
-                             bool previous_reward = false) {
+void checkAgainstWholeWindow(int T, std::vector<int> hidden, bool exact) {
   std::mt19937_64 rng(11);
-  GmmEncoder<float> encoder(tickConfig(T, std::move(hidden), previous_reward), rng);
+  GmmEncoder<float> encoder(tickConfig(T, std::move(hidden)), rng);
   const int F = encoder.config().input_dim;
   Normalizer normalizer(F);
   Eigen::VectorXf mean(F), stddev(F);
@@ -94,7 +92,7 @@ void checkAgainstWholeWindow(int T, std::vector<int> hidden, bool exact,
   normalizer.set(mean, stddev);
 
   TaskInference inference(encoder, normalizer, kObs, kAction);
-  ContextWindow reference(T, kObs, kAction, previous_reward);
+  ContextWindow reference(T, kObs, kAction);
   ASSERT_EQ(inference.window().featureDim(), F);
   int tick = 0;
   expectSameBelief(inference.infer(), wholeWindowBelief(encoder, normalizer, reference), exact,
@@ -124,10 +122,10 @@ void checkAgainstWholeWindow(int T, std::vector<int> hidden, bool exact,
 // Whether the window's hidden products (width x T x the layer's input) all run on our
 // kernel, as gemm routes them; with T = 1 the window and the tick both take Eigen's
 // matrix-vector product, the same sums.
-bool exactOnThisBuild(int T, const std::vector<int>& hidden, bool previous_reward = false) {
+bool exactOnThisBuild(int T, const std::vector<int>& hidden) {
   if (!nn::haveSgemmKernel()) return false;
   if (T == 1) return true;
-  int input = TransitionFeatures{kObs, kAction, previous_reward}.dim();
+  int input = TransitionFeatures{kObs, kAction}.dim();
   for (int width : hidden) {
     if (!nn::sgemmKernelPays(width, T, input, false, false)) return false;
     input = width;
@@ -149,8 +147,6 @@ TEST(TaskInference, NewTransitionsOnlyGiveTheWholeWindowsBelief) {
   // Deeper than one of our kernel's depth blocks (256): a matrix-vector product would
   // sum in another order here.
   checkAgainstWholeWindow(10, {300, 470}, nn::haveSgemmKernel());
-  // encoder.previous_reward: the window's columns carry it across ticks and episodes.
-  checkAgainstWholeWindow(10, {40, 48, 32}, exactOnThisBuild(10, {40, 48, 32}, true), true);
 }
 
 TEST(TaskInference, NarrowLayersOnEigensKernelAgreeToRounding) {

@@ -7,6 +7,7 @@
 #include "cemrl/nn/gradient_check.h"
 #include "cemrl/nn/mlp.h"
 #include "cemrl/nn/random.h"
+#include "cemrl/nn/relu.h"
 
 using namespace cemrl::nn;
 using Mat = Matrix<double>;
@@ -49,42 +50,7 @@ TEST(Mlp, GradientCheckInputAndEveryParameter) {
   }
 }
 
-TEST(Mlp, WithLayerNormGradientCheckAndTheSameParameters) {
-  std::mt19937_64 rng(26), rng2(26);
-  Mlp<double> net({4, 7, 6, 3}, rng, true);
-  const Mlp<double> plain({4, 7, 6, 3}, rng2);
-  ASSERT_TRUE(net.hasLayerNorm());
-  ASSERT_FALSE(plain.hasLayerNorm());
-  // Same draws, same tensors: the norm adds no parameters.
-  auto params = net.params();
-  ASSERT_EQ(params.size(), 6u);
-  EXPECT_EQ(net.layers()[0].weight(), plain.layers()[0].weight());
-  net.layers().back().initWeightsUniform(rng, 0.5);
-  Mat x = randn(4, 5, rng);
-  const Mat r = randn(3, 5, rng);
-  auto loss = [&] { return (net.forward(x).array() * r.array()).sum(); };
-
-  net.forward(x);
-  for (std::size_t i = 0; i + 1 < net.layers().size(); ++i) {
-    // The ReLU sees the normalised values: mean 0 over each sample's features.
-    EXPECT_LT(net.activationInput(i).colwise().sum().cwiseAbs().maxCoeff(), 1e-9);
-    ASSERT_GT(net.activationInput(i).cwiseAbs().minCoeff(), 1e-4);
-  }
-  net.zeroGrad();
-  const Mat dx = net.backward(r);
-  EXPECT_LT(gradientError(dx, numericalGradient(loss, x)), kTol);
-  for (std::size_t k = 0; k < params.size(); ++k) {
-    const Mat analytic = params[k].gradMap();
-    EXPECT_LT(gradientError(analytic, numericalGradient(loss, params[k].valueMap())), kTol)
-        << "parameter " << k;
-  }
-  // And it computes something else than the plain network.
-  Mlp<double> same = plain;
-  same.layers().back().weight() = net.layers().back().weight();
-  EXPECT_GT((same.forward(x) - net.forward(x)).cwiseAbs().maxCoeff(), 1e-3);
-}
-
-// Without layer norm the hidden ReLUs run inside the Linears (no copies between layers):
+// The hidden ReLUs run inside the Linears (no copies between layers):
 // the bits of the layer-by-layer composition, forward and backward, so that the shipped
 // models act as they were trained.
 TEST(Mlp, FusedHiddenLayersGiveTheLayerByLayerBits) {

@@ -17,7 +17,6 @@
 #include "cemrl/nn/gaussian_kl.h"
 #include "cemrl/nn/gaussian_sample.h"
 #include "cemrl/nn/identity.h"
-#include "cemrl/nn/layer_norm.h"
 #include "cemrl/nn/linear.h"
 #include "cemrl/nn/mlp.h"
 #include "cemrl/nn/mse_loss.h"
@@ -119,8 +118,6 @@ TEST(NoAllocation, ActivationsAndHeads) {
   Tanh<float> tanh_layer;
   Softplus<float> softplus;
   Identity<float> identity;
-  LayerNorm<float> layer_norm;
-  Mat layer_norm_dx;
   Softmax<float> softmax;
   SoftplusVariance<float> var_head;
   TanhGaussian<float> policy_head;
@@ -129,12 +126,6 @@ TEST(NoAllocation, ActivationsAndHeads) {
   EXPECT_EQ(allocationsInSteadyState([&] { tanh_layer.forward(x); tanh_layer.backward(d); }), 0);
   EXPECT_EQ(allocationsInSteadyState([&] { softplus.forward(x); softplus.backward(d); }), 0);
   EXPECT_EQ(allocationsInSteadyState([&] { identity.forward(x); identity.backward(d); }), 0);
-  EXPECT_EQ(allocationsInSteadyState([&] {
-              layer_norm.forward(x);
-              layer_norm.backward(d);
-              layer_norm.backwardInto(d, layer_norm_dx);
-            }),
-            0);
   EXPECT_EQ(allocationsInSteadyState([&] { softmax.forward(x); softmax.backward(d); }), 0);
   EXPECT_EQ(allocationsInSteadyState([&] { var_head.forward(x); var_head.backward(d); }), 0);
   EXPECT_EQ(allocationsInSteadyState([&] {

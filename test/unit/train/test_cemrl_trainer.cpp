@@ -145,27 +145,25 @@ TEST(CemrlTrainer, WritesCheckpointsThatLoadAndCsv) {
   EXPECT_EQ(lines, 3) << "header and one row per epoch";
 }
 
-// encoder.previous_reward: one more encoder input, through collection, the ELBO steps,
-// relabelling, evaluation and the checkpoint.
-TEST(CemrlTrainer, PreviousRewardWidensTheEncoderAndReachesTheTraining) {
-  const CemrlConfig plain = CemrlConfig::fromText(kTinyConfig);
-  const CemrlConfig config = CemrlConfig::fromText(tinyConfigWith("encoder", "previous_reward: true"));
-  ASSERT_TRUE(config.encoder.previous_reward);
-  ASSERT_EQ(config.encoder.input_dim, plain.encoder.input_dim + 1);
-  const std::string dir = freshDir("previous_reward");
-  CemrlTrainer trainer(config, dir);
-  EpochLog last, reference_last;
-  trainer.run([&](const EpochLog& log) { last = log; });
-  auto loaded = CemrlModel::load(dir + "/model.ckpt");
-  EXPECT_TRUE(loaded->config().encoder.previous_reward);
-  EXPECT_EQ(loaded->normalizer().dim(), config.encoder.input_dim);
-  EXPECT_EQ(allWeights(*loaded), allWeights(trainer.model()));
-  CemrlTrainer reference(plain, freshDir("previous_reward_plain"));
-  reference.run([&](const EpochLog& log) { reference_last = log; });
-  // The same seed and data but for the extra input: other weights and evaluations.
-  EXPECT_NE(allWeights(trainer.model()), allWeights(reference.model()));
-  EXPECT_TRUE(std::isfinite(last.eval_switch.mean_return));
-  EXPECT_NE(last.eval_switch.mean_return, reference_last.eval_switch.mean_return);
+// Options taken out because they did not help: a config that names one is an error that
+// says so, never a silently different run.
+TEST(CemrlTrainer, RemovedOptionsAreRefusedByName) {
+  for (const auto& [section, key] : std::vector<std::pair<std::string, std::string>>{
+           {"train", "n_step: 1"},
+           {"train", "reward_centering: false"},
+           {"train", "deterministic_collect_episodes: 0"},
+           {"train", "deterministic_collect_until_steps: 0"},
+           {"sac", "critic_layer_norm: false"},
+           {"encoder", "previous_reward: true"}}) {
+    const std::string name = section + "." + key.substr(0, key.find(':'));
+    try {
+      CemrlConfig::fromText(tinyConfigWith(section, key));
+      ADD_FAILURE() << name << " was accepted";
+    } catch (const std::invalid_argument& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find(name + " was removed"), std::string::npos) << what;
+    }
+  }
 }
 
 // progress.csv of a run: column name -> the values of its rows, in order.
@@ -220,47 +218,13 @@ std::vector<float> collectedDistanceFromTheMeanAction(const CemrlConfig& config,
   return worst;
 }
 
-// train.deterministic_collect_episodes: the first N of an epoch's collection episodes act
-// with the policy's mean, as evaluation and the nodes do; the others with samples.
-TEST(CemrlTrainer, DeterministicCollectEpisodesActWithThePolicysMean) {
-  EXPECT_EQ(CemrlConfig::fromText("").train.deterministic_collect_episodes, 0);
-  // More than collect_episodes (2), and in pearl mode.
-  EXPECT_THROW(
-      CemrlConfig::fromText(tinyConfigWith("train", "deterministic_collect_episodes: 3")),
-      std::invalid_argument);
-  EXPECT_THROW(CemrlConfig::fromText(tinyConfigWith(
-                   "train", "context_mode: pearl, deterministic_collect_episodes: 1")),
-               std::invalid_argument);
+// Collection explores: every episode acts with samples of the policy, never its mean.
+TEST(CemrlTrainer, CollectionEpisodesActWithSamples) {
   CemrlConfig config = tinyConstantZConfig();
   config.train.collect_episodes = 3;
-  config.train.deterministic_collect_episodes = 2;
-  const std::vector<float> worst = collectedDistanceFromTheMeanAction(config, "det_collect");
+  const std::vector<float> worst = collectedDistanceFromTheMeanAction(config, "collect_samples");
   ASSERT_EQ(worst.size(), 3u);
-  EXPECT_LT(worst[0], 1e-6f);
-  EXPECT_LT(worst[1], 1e-6f);
-  EXPECT_GT(worst[2], 1e-2f) << "the last episode acts with samples";
-}
-
-// train.deterministic_collect_until_steps: an episode that starts at or past that many env
-// steps samples, whatever its place in the epoch.
-TEST(CemrlTrainer, DeterministicCollectStopsAtItsStepLimit) {
-  EXPECT_EQ(CemrlConfig::fromText("").train.deterministic_collect_until_steps, 0u);
-  EXPECT_THROW(
-      CemrlConfig::fromText(tinyConfigWith("train", "deterministic_collect_until_steps: -1")),
-      std::invalid_argument);
-  EXPECT_EQ(CemrlConfig::fromText(tinyConfigWith("train", "deterministic_collect_until_steps: 40"))
-                .train.deterministic_collect_until_steps,
-            40u);
-  CemrlConfig config = tinyConstantZConfig();
-  config.train.collect_episodes = 3;
-  config.train.deterministic_collect_episodes = 2;
-  // Episodes of 40 steps: the first starts at step 0, the second at 40, the limit.
-  config.train.deterministic_collect_until_steps = 40;
-  const std::vector<float> worst = collectedDistanceFromTheMeanAction(config, "det_until");
-  ASSERT_EQ(worst.size(), 3u);
-  EXPECT_LT(worst[0], 1e-6f);
-  EXPECT_GT(worst[1], 1e-2f) << "the second episode starts at the limit and samples";
-  EXPECT_GT(worst[2], 1e-2f);
+  for (float w : worst) EXPECT_GT(w, 1e-2f);
 }
 
 TEST(CemrlTrainer, DirectionRunsLogWhetherTheirClassesSeparate) {

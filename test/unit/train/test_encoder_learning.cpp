@@ -1,7 +1,7 @@
 // A real learning signal in CI time: on cheetah data from a few goal velocities, the
 // encoder trained by the ELBO alone (no labels) must order the velocities by z, and on
-// data from both directions its z must tell them apart. Also studies of the mixture classes on direction and mixed-task data (disabled: they report,
-// they do not assert).
+// data from both directions its z must tell them apart; with base-task labels the
+// mixture's classes must name the base tasks of cheetah-mixed-tasks.
 #include <algorithm>
 #include <cstdio>
 #include <utility>
@@ -12,7 +12,6 @@
 #include "cemrl/env/environment.h"
 #include "cemrl/model/cemrl_model.h"
 #include "cemrl/nn/random.h"
-#include "cemrl/train/evaluator.h"
 #include "cemrl/train/reconstruction_trainer.h"
 #include "cemrl/train/relabeler.h"
 
@@ -122,7 +121,7 @@ TEST(EncoderLearning, ZOrdersGoalVelocities) {
   EXPECT_GE(std::abs(rho), 0.9) << "rank correlation " << rho;
 }
 
-// What the class studies below read off an encoder trained by the ELBO alone: for every
+// What the class checks below read off an encoder trained by the ELBO alone: for every
 // full window of the buffer its slot, most likely class and that class's z.
 struct ClassStudyResult {
   ReconstructionStats stats;
@@ -214,48 +213,10 @@ double zThresholdAccuracy(const ReplayBuffer& buffer, const ClassStudyResult& r)
   return best;
 }
 
-// Do the two classes (K = 2) take one direction each, on random-action data from both
-// directions? Data and initialisation seeds 1..8. Per seed: the share of each
-// direction's full windows whose most likely class is 0, and how well the belief's z
-// (of that class) tells the directions apart (best threshold accuracy, 0.5 = not at
-// all). Three budgets: 12 episodes per direction and 1500 ELBO steps, the same steps on
-// 60 episodes, and 60 episodes with 6000 steps. Run with
-//   .ws/devel/lib/cemrl_ros/train_test_encoder_learning --gtest_also_run_disabled_tests
-//       --gtest_filter='*ClassesManySeeds*'
-void directionClassStudy(int episodes_per_direction, int max_steps) {
-  EnvConfig ec;
-  ec.episode_length = 100;
-  ec.trigger.mode = TriggerMode::None;
-  ec.tasks.family = TaskFamily::GoalDirection;
-  Environment env(ec);
-  int separated = 0;
-  std::printf("%d episodes per direction, at most %d ELBO steps\n", episodes_per_direction,
-              max_steps);
-  for (int seed = 1; seed <= 8; ++seed) {
-    ReplayBuffer buffer(2 * 100 * episodes_per_direction, env.observationDim(),
-                        env.actionDim(), 1);
-    std::mt19937_64 rng(seed);
-    collectRandom(env, {goalDirectionTask(-1.0), goalDirectionTask(1.0)},
-                  episodes_per_direction, rng, buffer);
-    const ClassStudyResult r = trainClassStudy(buffer, 2, max_steps, seed, rng);
-    const auto [back0, fwd0] = classZeroShares(buffer, r);
-    const double best = zThresholdAccuracy(buffer, r);
-    separated += std::abs(back0 - fwd0) >= 0.8;
-    std::printf("seed %d: %d ELBO steps, reward loss %.3f; class 0 backward %.0f %%, forward "
-                "%.0f %%; z threshold accuracy %.2f\n",
-                seed, r.stats.steps, r.stats.reward_loss, 100 * back0, 100 * fwd0, best);
-  }
-  std::printf("classes take one direction each (>= 80 points apart) in %d of 8 seeds\n",
-              separated);
-}
-
 // The direction family's learning check in CI time: from random-action episodes of both
 // directions and the ELBO alone (no labels), the z the policy acts on must tell the
 // directions of new episodes apart (best threshold accuracy >= 0.9). Which class takes
-// which direction, or whether both share one class, is left to the encoder: in the study
-// below the classes take one direction each in 6 of 8 seeds at this budget, while z
-// separates the directions with accuracy >= 0.9 in 7 of 8 (0.82 in the other). Seed 1,
-// the study's first.
+// which direction, or whether both share one class, is left to the encoder.
 TEST(EncoderLearning, BeliefTellsDirectionsApart) {
   EnvConfig ec;
   ec.episode_length = 100;
@@ -279,55 +240,8 @@ TEST(EncoderLearning, BeliefTellsDirectionsApart) {
   EXPECT_GE(accuracy, 0.9);
 }
 
-TEST(EncoderLearning, DISABLED_DirectionClassesManySeeds) {
-  directionClassStudy(12, 1500);
-  directionClassStudy(60, 1500);
-  directionClassStudy(60, 6000);
-}
-
-// The same question on data from a policy that runs the way it is told: the shipped
-// direction model's deterministic policy with its own online belief, 60 test episodes
-// of 100 steps, the direction fixed per episode or flipped inside episodes. There
-// r = d v is about |v| for both directions d, so the reward needs the task only in the
-// ticks before a turn. Same encoder, settings and budget as the 6000-step random-data
-// case above.
-TEST(EncoderLearning, DISABLED_DirectionClassesOnPolicyData) {
-  auto model = CemrlModel::load(packageDir() + "/weights/cheetah_non_stationary_dir/model.ckpt");
-  CemrlConfig config = model->config();
-  config.env.episode_length = 100;
-  config.eval.episode_length = 100;
-  config.eval.switching.min_interval_steps = 30;
-  config.eval.switching.max_interval_steps = 50;
-  const Environment env(config.env);  // for the sizes
-  for (bool switching : {false, true}) {
-    std::printf("policy data, direction %s\n", switching ? "flipped every 30-50 steps" : "fixed per episode");
-    int separated = 0;
-    for (int seed = 1; seed <= 8; ++seed) {
-      Evaluator evaluator(config, *model);
-      ReplayBuffer buffer(60 * 100, env.observationDim(), env.actionDim(), 1);
-      evaluator.run(60, switching, static_cast<uint64_t>(seed), [&](const EvalTick& tick) {
-        const Transition& t = *tick.transition;
-        if (t.reset) return;
-        buffer.add(static_cast<uint64_t>(tick.episode), t.step, t.state.cast<float>(),
-                   t.action.cast<float>(), static_cast<float>(t.reward),
-                   t.next_state.cast<float>(), t.done, static_cast<float>(t.task.params[0]));
-      });
-      std::mt19937_64 rng(seed);
-      const ClassStudyResult r = trainClassStudy(buffer, 2, 6000, seed, rng);
-      const auto [back0, fwd0] = classZeroShares(buffer, r);
-      separated += std::abs(back0 - fwd0) >= 0.8;
-      std::printf("seed %d: %d ELBO steps, reward loss %.3f; class 0 backward %.0f %%, forward %.0f %%\n",
-                  seed, r.stats.steps, r.stats.reward_loss, 100 * back0, 100 * fwd0);
-    }
-    std::printf("classes take one direction each (>= 80 points apart) in %d of 8 seeds\n",
-                separated);
-  }
-}
-
-// The same for cheetah-mixed-tasks' base tasks (K = 3): goal velocity 1.5 and 2.5 m/s,
-// rollover forward and backward, stand-up (twice, so each base task has a third of the
-// episodes). Per seed: each base task's windows per class; the base tasks count as
-// separated when their majority classes differ and hold >= 80 % of each one's windows.
+// cheetah-mixed-tasks' base tasks (K = 3): goal velocity 1.5 and 2.5 m/s, rollover
+// forward and backward, stand-up (twice, so each base task has a third of the episodes).
 EnvConfig mixedTaskEnv(int episode_length) {
   EnvConfig ec;
   ec.episode_length = episode_length;
@@ -340,62 +254,6 @@ EnvConfig mixedTaskEnv(int episode_length) {
 const std::vector<Task> kMixedStudyTasks = {goalVelocityTask(1.5), goalVelocityTask(2.5),
                                             rolloverTask(1.0),     rolloverTask(-1.0),
                                             standUpTask(),         standUpTask()};
-
-void mixedTaskClassStudy(int episodes_per_base_task, int max_steps, KlWeights kl = {}) {
-  Environment env(mixedTaskEnv(100));
-  const std::vector<Task>& tasks = kMixedStudyTasks;
-  const int base_of_task[] = {0, 0, 1, 1, 2, 2};
-  const char* base_name[] = {"goal velocity", "rollover", "stand-up"};
-  const int repeats = episodes_per_base_task / 2;
-  int separated = 0;
-  std::printf("%d episodes per base task, at most %d ELBO steps, alpha_KL %g, beta_KL %g",
-              episodes_per_base_task, max_steps, kl.alpha, kl.beta);
-  if (kl.class_supervision) std::printf(", class supervision weight %g", kl.class_loss_weight);
-  std::printf("\n");
-  for (int seed = 1; seed <= 8; ++seed) {
-    ReplayBuffer buffer(static_cast<int>(tasks.size()) * 100 * repeats, env.observationDim(),
-                        env.actionDim(), 1);
-    std::mt19937_64 rng(seed);
-    collectRandom(env, tasks, repeats, rng, buffer);
-    const ClassStudyResult r = trainClassStudy(buffer, 3, max_steps, seed, rng, kl);
-    double share[3][3] = {}, count[3] = {};
-    for (size_t b = 0; b < r.slots.size(); ++b) {
-      // collectRandom numbers episodes from 1, going through the tasks in order.
-      const uint64_t episode = buffer.episode(r.slots[b]);
-      const int base = base_of_task[(episode - 1) % tasks.size()];
-      share[base][r.classes[b]] += 1;
-      count[base] += 1;
-    }
-    bool distinct = true, pure = true;
-    int majority[3];
-    std::printf("seed %d: %d ELBO steps, reward loss %.3f;", seed, r.stats.steps,
-                r.stats.reward_loss);
-    for (int base = 0; base < 3; ++base) {
-      majority[base] = static_cast<int>(std::max_element(share[base], share[base] + 3) - share[base]);
-      pure = pure && share[base][majority[base]] >= 0.8 * count[base];
-      for (int other = 0; other < base; ++other) distinct = distinct && majority[other] != majority[base];
-      std::printf(" %s %.0f/%.0f/%.0f %%", base_name[base], 100 * share[base][0] / count[base],
-                  100 * share[base][1] / count[base], 100 * share[base][2] / count[base]);
-    }
-    std::printf("\n");
-    separated += distinct && pure;
-  }
-  std::printf("base tasks on classes of their own (>= 80 %%) in %d of 8 seeds\n", separated);
-}
-
-TEST(EncoderLearning, DISABLED_MixedTaskClassesManySeeds) {
-  mixedTaskClassStudy(60, 1500);
-  mixedTaskClassStudy(60, 6000);
-}
-
-// Information about the base task costs alpha_KL in z and beta_KL in y: with beta << alpha
-// a class per base task is the cheaper code, yet the ELBO still pairs rollover with
-// stand-up (it stays a question of optimisation, not of the objective's weights).
-TEST(EncoderLearning, DISABLED_MixedTaskClassesKlWeights) {
-  for (KlWeights kl : {KlWeights{1e-1, 1e-3}, KlWeights{1.0, 1e-3}, KlWeights{1e-1, 0.0}}) {
-    mixedTaskClassStudy(60, 1500, kl);
-  }
-}
 
 // reconstruction.class_supervision, a real learning check in CI time: trained on random-
 // action episodes of the three base tasks with their base-task labels, the belief's most
@@ -429,11 +287,6 @@ TEST(EncoderLearning, ClassSupervisionSeparatesMixedBaseTasks) {
     EXPECT_GE(right[base] / count[base], 0.9)
         << "base task " << base << ": " << right[base] << " of " << count[base] << " windows";
   }
-}
-
-TEST(EncoderLearning, DISABLED_MixedTaskClassesWithSupervision) {
-  mixedTaskClassStudy(60, 1500, KlWeights{1e-2, 1e-2, true, 1e-2});  // the released code's weight
-  mixedTaskClassStudy(60, 1500, KlWeights{1e-2, 1e-2, true});
 }
 
 }  // namespace
