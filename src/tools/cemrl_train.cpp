@@ -85,6 +85,12 @@ int run(int argc, char** argv) {
                 duration(log.wall_time).c_str(), log.collect_return, sw.mean_return,
                 log.eval_fixed.mean_return, task_column, log.reconstruction.train_loss,
                 log.reconstruction.steps, log.sac.q1_loss, log.sac.alpha, duration(eta).c_str());
+    // Where the epoch's wall clock went (progress.csv has the same columns).
+    const cemrl::EpochSeconds& t = log.seconds;
+    std::printf("  %.1f s: collect %.1f | elbo %.1f | relabel %.1f | sac %.1f | eval %.1f | "
+                "checkpoint %.1f\n",
+                log.epoch_seconds, t.collect, t.reconstruction, t.relabel, t.sac, t.eval,
+                t.checkpoint);
     if (log.evaluated && config.train.context_mode == cemrl::ContextMode::Pearl) {
       std::printf("  few-shot (PEARL protocol) last-episode return %.1f\n",
                   log.eval_few_shot.final_return);

@@ -1,5 +1,5 @@
-// libFuzzer target: ReplayBuffer::deserialize (buffer.snapshot, read by resume), then
-// what training does with the restored buffer: contexts of every slot, next slots,
+// libFuzzer target: ReplayBuffer::deserialize (checkpoint.ckpt's trainer.buffer, read by
+// resume), then what training does with the restored buffer: contexts of every slot, next slots,
 // sampling with a minimum context, one more transition, and serialize/deserialize again.
 //
 // Input: 4 bytes choose the buffer's dimensions (capacity 1..64, obs 1..8, action 1..4,

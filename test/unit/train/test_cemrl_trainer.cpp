@@ -248,9 +248,9 @@ TEST(CemrlTrainer, DirectionRunsLogWhetherTheirClassesSeparate) {
     EXPECT_TRUE(separated == "0" || separated == "1") << "flips: both directions met";
   }
 
-  // A run begun by a build without these columns keeps its header when resumed: every
-  // row as long as it.
-  const std::string old_dir = freshDir("direction_classes_old_header");
+  // A run whose progress.csv has other columns (another build's) is not resumed: its
+  // rows would not line up with the header.
+  const std::string old_dir = freshDir("other_columns");
   CemrlConfig three = config;
   three.train.epochs = 3;
   {
@@ -260,24 +260,16 @@ TEST(CemrlTrainer, DirectionRunsLogWhetherTheirClassesSeparate) {
   {
     std::ifstream in(old_dir + "/progress.csv");
     std::stringstream kept;
-    for (std::string line; std::getline(in, line);) {
-      for (int drop = 0; drop < 4; ++drop) line.erase(line.rfind(','));  // the class columns
-      kept << line << "\n";
-    }
+    for (std::string line; std::getline(in, line);) kept << line.substr(0, line.rfind(',')) << "\n";
     in.close();
     std::ofstream(old_dir + "/progress.csv") << kept.str();
   }
-  CemrlTrainer resumed(three, old_dir);
-  resumed.resume();
-  resumed.run();
-  std::ifstream old_csv(old_dir + "/progress.csv");
-  std::vector<std::size_t> fields;
-  for (std::string line; std::getline(old_csv, line);) {
-    fields.push_back(std::count(line.begin(), line.end(), ',') + 1);
+  try {
+    CemrlTrainer(three, old_dir).resume();
+    ADD_FAILURE() << "resumed with a progress.csv of other columns";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("other columns"), std::string::npos) << e.what();
   }
-  ASSERT_EQ(fields.size(), 4u) << "header and three epochs";
-  for (std::size_t n : fields) EXPECT_EQ(n, fields[0]);
-  EXPECT_EQ(readCsv(old_dir + "/progress.csv").count("eval_class_accuracy_switch"), 0u);
 
   // Velocity runs keep the columns they always had.
   const std::string velocity_dir = freshDir("velocity_columns");
@@ -339,7 +331,7 @@ TEST(CemrlTrainer, ResumeRefusesOtherConfigsAndMissingFiles) {
   CemrlConfig other = CemrlConfig::fromText(std::string(kTinyConfig) + "\n# changed\n");
   other.yaml += "x";
   EXPECT_THROW(CemrlTrainer(other, dir).resume(), std::runtime_error);
-  // A checkpoint without its buffer and no older buffer.snapshot either: refused.
+  // A checkpoint without its buffer: refused.
   const std::string path = dir + "/checkpoint.ckpt";
   withoutSection(Checkpoint::load(path), "trainer.buffer").save(path);
   try {
@@ -350,54 +342,55 @@ TEST(CemrlTrainer, ResumeRefusesOtherConfigsAndMissingFiles) {
   }
 }
 
-// Runs of older versions wrote the buffer to buffer.snapshot before checkpoint.ckpt:
-// they still resume, exactly, and a kill between those two writes is refused clearly.
-TEST(CemrlTrainer, ResumesOlderRunsWithASeparateBufferSnapshot) {
+// Where an epoch's wall clock goes: each part in the log and in progress.csv's last
+// columns, none negative, together no more than the epoch.
+TEST(CemrlTrainer, EpochSecondsArePartsOfTheEpoch) {
   const CemrlConfig config = CemrlConfig::fromText(kTinyConfig);
-  CemrlTrainer straight(config, freshDir("legacy_straight"));
-  straight.run();
-
-  const std::string dir = freshDir("legacy");
-  const std::string path = dir + "/checkpoint.ckpt", legacy = dir + "/buffer.snapshot";
-  {
-    CemrlTrainer part(config, dir);
-    part.runEpoch();
-    part.saveCheckpoint();
-  }
-  // Rewrite the run in the old layout.
-  const Checkpoint full = Checkpoint::load(path);
-  Checkpoint snapshot;
-  snapshot.putBytes("buffer", full.bytes("trainer.buffer"));
-  snapshot.save(legacy);
-  withoutSection(full, "trainer.buffer").save(path);
-
-  {
-    // Out of step: a snapshot of another transition count (a kill between the writes).
-    ReplayBuffer other(config.train.buffer_capacity, straight.buffer().obsDim(),
-                       straight.buffer().actionDim(), config.encoder.latent_dim);
-    Checkpoint stale;
-    stale.putBytes("buffer", other.serialize());
-    stale.save(legacy + ".stale");
-    std::filesystem::rename(legacy, legacy + ".good");
-    std::filesystem::rename(legacy + ".stale", legacy);
-    try {
-      CemrlTrainer(config, dir).resume();
-      ADD_FAILURE() << "resumed with a buffer snapshot out of step with the checkpoint";
-    } catch (const std::runtime_error& e) {
-      EXPECT_NE(std::string(e.what()).find("interrupted between writes"), std::string::npos)
-          << e.what();
+  const std::string dir = freshDir("epoch_seconds");
+  CemrlTrainer trainer(config, dir);
+  std::vector<EpochLog> logs;
+  trainer.run([&](const EpochLog& log) { logs.push_back(log); });
+  const char* const names[] = {"collect_s", "reconstruction_s", "relabel_s",
+                               "sac_s",     "eval_s",           "checkpoint_s"};
+  ASSERT_EQ(logs.size(), 2u);
+  for (const EpochLog& log : logs) {
+    const EpochSeconds& t = log.seconds;
+    const double parts[] = {t.collect, t.reconstruction, t.relabel, t.sac, t.eval, t.checkpoint};
+    double sum = 0;
+    for (int i = 0; i < 6; ++i) {
+      // The tiny run does each part, so each takes some time.
+      EXPECT_GT(parts[i], 0.0) << names[i];
+      sum += parts[i];
     }
-    std::filesystem::rename(legacy + ".good", legacy);
+    EXPECT_LE(sum, log.epoch_seconds);
   }
-
-  CemrlTrainer resumed(config, dir);
-  resumed.resume();
-  EXPECT_EQ(resumed.epoch(), 1);
-  resumed.run();
-  EXPECT_EQ(allWeights(resumed.model()), allWeights(straight.model()));
-  // Saved in the new layout; the old snapshot is gone.
-  EXPECT_TRUE(Checkpoint::load(path).has("trainer.buffer"));
-  EXPECT_FALSE(std::filesystem::exists(legacy));
+  auto columns = readCsv(dir + "/progress.csv");
+  // Appended after every other column: readers of the older columns find them unmoved.
+  std::ifstream in(dir + "/progress.csv");
+  std::string header;
+  std::getline(in, header);
+  EXPECT_EQ(header.substr(header.size() - 62),
+            "collect_s,reconstruction_s,relabel_s,sac_s,eval_s,checkpoint_s");
+  double previous_wall = 0;
+  for (std::size_t row = 0; row < 2; ++row) {
+    double sum = 0;
+    for (const char* name : names) {
+      ASSERT_EQ(columns[name].size(), 2u) << name;
+      const double v = std::stod(columns[name][row]);
+      EXPECT_GE(v, 0.0) << name;
+      sum += v;
+    }
+    const double wall = std::stod(columns["wall_time_s"][row]);
+    // Six significant digits each: a little slack for the rounding.
+    EXPECT_LE(sum, wall - previous_wall + 1e-3) << "row " << row;
+    previous_wall = wall;
+  }
+  // From outside (the trainer node): the collection seconds it reports, nothing else.
+  CemrlTrainer outside(config, freshDir("epoch_seconds_outside"));
+  const EpochLog log = outside.update(0.0, 0.25);
+  EXPECT_EQ(log.seconds.collect, 0.25);
+  EXPECT_EQ(log.seconds.reconstruction, 0.0) << "an empty buffer: no learning";
+  EXPECT_GE(log.epoch_seconds, 0.25 + log.seconds.eval + log.seconds.checkpoint);
 }
 
 TEST(CemrlConfig, ShippedConfigsLoad) {

@@ -5,8 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <algorithm>
 #include <fstream>
 #include <initializer_list>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -22,12 +24,22 @@ namespace {
 std::string withSac(const std::string& keys) { return tinyConfigWith("sac", keys); }
 
 // The last column of a tiny run's progress.csv: its header, then epoch 1's and 2's values.
-std::vector<std::string> lastColumn(const std::string& dir) {
+// progress.csv's column `name`: its header entry, then its value in each row.
+std::vector<std::string> column(const std::string& dir, const std::string& name) {
   std::ifstream csv(dir + "/progress.csv");
-  std::vector<std::string> column;
-  for (std::string line; std::getline(csv, line);)
-    column.push_back(line.substr(line.rfind(',') + 1));
-  return column;
+  std::vector<std::string> out;
+  int index = -1;
+  for (std::string line; std::getline(csv, line);) {
+    std::vector<std::string> fields;
+    std::stringstream row(line);
+    for (std::string field; std::getline(row, field, ',');) fields.push_back(field);
+    if (index < 0) {
+      index = static_cast<int>(std::find(fields.begin(), fields.end(), name) - fields.begin());
+      if (index == static_cast<int>(fields.size())) return out;
+    }
+    out.push_back(fields.at(index));
+  }
+  return out;
 }
 
 // Each of `bad` (keys of the sac section) is refused with a message naming `key`.
@@ -90,7 +102,7 @@ TEST(StepSchedule, TheTrainerUpdatesOnTheScheduledTarget) {
   trainer.run();
   EXPECT_FLOAT_EQ(trainer.model().sac().targetEntropy(), -1.0f);  // 1 + 160/320 * (-4)
   // The log shows each epoch's target, in its own column.
-  EXPECT_EQ(lastColumn(dir), (std::vector<std::string>{"target_entropy",
+  EXPECT_EQ(column(dir, "target_entropy"), (std::vector<std::string>{"target_entropy",
                                                        "0",  // 1 + 80/320 * (-4)
                                                        "-1"}));
 }
@@ -130,7 +142,7 @@ TEST(StepSchedule, TheTrainerUpdatesTheCriticsAtTheScheduledRate) {
   EXPECT_DOUBLE_EQ(sac.q2Optimizer().learningRate(), sac.q1Optimizer().learningRate());
   EXPECT_DOUBLE_EQ(sac.policyOptimizer().learningRate(), 2e-4);
   EXPECT_DOUBLE_EQ(sac.alphaOptimizer().learningRate(), 2e-4);
-  EXPECT_EQ(lastColumn(dir), (std::vector<std::string>{"q_lr",
+  EXPECT_EQ(column(dir, "q_lr"), (std::vector<std::string>{"q_lr",
                                                        "0.001",       // 80 steps: not started
                                                        "0.00075"}));  // 160 steps: halfway
 }
