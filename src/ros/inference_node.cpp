@@ -63,9 +63,7 @@ void InferenceNode::install(std::unique_ptr<cemrl::CemrlModel> model, const std:
     std::lock_guard<std::mutex> lock(model_mutex_);
     // Carry the running episode's context over, so that a reload does not throw the
     // belief back to the prior mid-episode. The dimensions are those of the old model
-    // (ModelReloader refuses others); the new T may be shorter. With
-    // encoder.previous_reward the oldest carried transition's previous reward reads 0, as
-    // at an episode start; the others get theirs from the column before.
+    // (ModelReloader refuses others); the new T may be shorter.
     if (inference_) {
       const cemrl::ContextWindow& w = inference_->window();
       const int keep = std::min(w.length(), inference->window().capacity());
