@@ -19,7 +19,10 @@
 # run also appends it to docs/minimal_root_results.txt of the repository it was started
 # from (to copy into the README's test section).
 # Environment: CEMRL_ROOT_DIR (where the root is made, default a new folder in /var/tmp),
-# CEMRL_JOBS, OPENBLAS_CORETYPE and OPENBLAS_L2_SIZE (passed into the root), DEMO_SECONDS.
+# CEMRL_JOBS, OPENBLAS_CORETYPE and OPENBLAS_L2_SIZE (passed into the root), DEMO_SECONDS,
+# CEMRL_APT_CACHE (a folder of .deb files, e.g. /var/cache/apt/archives: debootstrap and
+# apt inside the root take packages from it instead of downloading them again; what
+# gets installed is still decided by the root's own apt, so the check is the same).
 # Runs when the package list or the scripts change: too slow for every CI run.
 set -euo pipefail
 export PATH=/usr/bin:/bin:/usr/sbin:/sbin:${PATH}
@@ -122,6 +125,9 @@ fi
 root=${CEMRL_ROOT_DIR:-$(mktemp -d /var/tmp/cemrl_minroot.XXXXXX)}
 mkdir -p "$root"
 start=$SECONDS
+apt_cache=${CEMRL_APT_CACHE:-}
+[ -z "$apt_cache" ] || [ -d "$apt_cache" ] ||
+  { log "CEMRL_APT_CACHE=$apt_cache is not a folder"; exit 2; }
 
 # --- teardown: processes left in the root (a rosmaster), then every mount below it
 # (deepest first), then the folder; never removes anything while a mount remains.
@@ -148,7 +154,8 @@ trap teardown EXIT
 trap 'exit 130' INT TERM
 
 log "debootstrap --variant=minbase bookworm $root $mirror"
-debootstrap --variant=minbase bookworm "$root" "$mirror" >"$root.debootstrap.log" 2>&1 || {
+debootstrap --variant=minbase ${apt_cache:+--cache-dir="$apt_cache"} bookworm "$root" "$mirror" \
+  >"$root.debootstrap.log" 2>&1 || {
   tail -n 30 "$root.debootstrap.log"; log "debootstrap failed (log above)"; rm -f "$root.debootstrap.log"; exit 1
 }
 rm -f "$root.debootstrap.log"
@@ -178,6 +185,9 @@ mount -t proc proc "$root/proc"
 mount -t sysfs sysfs "$root/sys"
 mount --rbind /dev "$root/dev"
 mount --make-rslave "$root/dev"
+if [ -n "$apt_cache" ]; then
+  mount --bind "$apt_cache" "$root/var/cache/apt/archives"
+fi
 
 log "cloning $repo at $short into /root/cemrl_ros"
 git clone -q --no-hardlinks "$repo" "$root/root/cemrl_ros"
