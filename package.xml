@@ -7,14 +7,22 @@
     robot faces from its last T transitions; a SAC policy acts on (state, task code).
     MuJoCo half-cheetah with non-stationary tasks, a ROS-free core and thin nodes.
   </description>
-  <maintainer email="cemrl-ros@example.org">cemrl_ros developers</maintainer>
+  <!-- git log has no public author address; this is the project's shared one. -->
+  <maintainer email="cemrl-ros@users.noreply.github.com">cemrl_ros developers</maintainer>
   <license>BSD-3-Clause</license>
+  <!-- No url tags: the repository has no public URL yet (no git remote, none in docs). -->
+
+  <!-- Every key resolves through rosdep/cemrl_ros.yaml (Debian 12 package names);
+       docs/packaging.md says how to use it, scripts/check_rosdep.py checks it. -->
 
   <buildtool_depend>catkin</buildtool_depend>
 
+  <!-- msg/ and srv/: generated at build time, the generated headers are installed. -->
   <build_depend>message_generation</build_depend>
+  <build_export_depend>message_runtime</build_export_depend>
   <exec_depend>message_runtime</exec_depend>
 
+  <!-- find_package(catkin COMPONENTS ...) in CMakeLists.txt, exported by catkin_package. -->
   <depend>roscpp</depend>
   <depend>std_msgs</depend>
   <depend>sensor_msgs</depend>
@@ -28,17 +36,35 @@
   <depend>urdf</depend>
   <depend>rosbag</depend>
   <depend>nodelet</depend>
+  <!-- Included directly: xmlrpcpp by the installed headers (include/cemrl_ros/*_param*.h),
+       pluginlib by the nodelets' class_list_macros; the nodelet manager loads the
+       nodelets through pluginlib at run time. -->
+  <depend>xmlrpcpp</depend>
+  <depend>pluginlib</depend>
+
+  <!-- System libraries the core links and its installed headers include. -->
   <depend>eigen</depend>
   <depend>yaml-cpp</depend>
-  <!-- find_package(urdfdom) in CMakeLists.txt: the unit tests parse the URDF twins. -->
-  <build_depend>urdfdom</build_depend>
-  <!-- MuJoCo 2.2.2 (Debian libmujoco-dev) and CLI11 have no rosdep keys here;
-       scripts/debian_packages.txt installs them. -->
-  <exec_depend>robot_state_publisher</exec_depend>
+  <depend>mujoco</depend>
+  <!-- Header-only, used by the command-line tools (src/tools/) only. -->
+  <build_depend>cli11</build_depend>
 
-  <test_depend>rostest</test_depend>
-  <test_depend>rosunit</test_depend>
+  <!-- Run by the launch files (sim.launch: robot_state_publisher; record.launch: rosbag
+       record) and needed to use them at all. -->
+  <exec_depend>robot_state_publisher</exec_depend>
+  <exec_depend>roslaunch</exec_depend>
+  <!-- Imported by the Python scripts (scripts/plot_*.py, diagnose_holds.py, ...;
+       plot_bag.py also imports rosbag, declared above). -->
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-matplotlib</exec_depend>
+
+  <!-- urdfdom: only the unit tests parse the URDF twins with it directly (urdf, above,
+       brings it in for the build's unconditional find_package(urdfdom)). -->
+  <test_depend>urdfdom</test_depend>
   <test_depend>gtest</test_depend>
+  <!-- test/ros/*.test, hztest included; graph_faults kills nodes with `rosnode kill`. -->
+  <test_depend>rostest</test_depend>
+  <test_depend>rosnode</test_depend>
 
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
