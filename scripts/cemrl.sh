@@ -112,6 +112,10 @@ case "$cmd" in
     /usr/bin/python3 "$repo/scripts/check_packages.py" "$repo"
     # No core layer includes a layer above it, nor ROS (issue 45; the order and the
     # known exceptions: scripts/check_layers.py, scripts/layer_exceptions.txt).
+    # Every package.xml key resolves through the shipped rosdep source to an installed
+    # Debian package, and the package list is covered by the keys (issue 43).
+    log "rosdep keys of package.xml (scripts/check_rosdep.py)"
+    /usr/bin/python3 "$repo/scripts/check_rosdep.py" "$repo"
     log "layering of the core (scripts/check_layers.py)"
     /usr/bin/python3 "$repo/scripts/check_layers.py" "$repo"
     # The docs' relative links and anchors (a second, cheap check of the README's truth).

@@ -39,6 +39,8 @@ EXCEPTIONS = {
     "g++": "the compiler: rosdep and bloom take build-essential as given (ROS packages "
            "do not declare it; bloom's debian/control gets it from debhelper)",
     "git": "fetches the source; neither the build, the nodes nor the tests run it",
+    "make": "catkin_make's build tool, like the compiler taken as given by rosdep and "
+            "bloom (build-essential); listed because a minbase root lacks it",
     "python3-rosservice": "the README's rosservice call; no code, launch file or test "
                           "runs it (rostopic comes with rosnode, a test key)",
     "rosbash": "rosrun for the README's commands; the tests run the binaries by path",

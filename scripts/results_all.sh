@@ -59,7 +59,7 @@ if [ $# -gt 0 ]; then
   models=("$@")
 else
   mapfile -t models < <(find "$repo/weights" -mindepth 2 -maxdepth 2 -name model.ckpt -printf '%h\n' |
-    xargs -r -n 1 basename | sort)
+    sed 's|.*/||' | sort)
 fi
 [ ${#models[@]} -gt 0 ] || { echo "no weights/*/model.ckpt" >&2; exit 1; }
 for m in "${models[@]}"; do
