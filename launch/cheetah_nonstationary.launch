@@ -51,4 +51,11 @@
             respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)"/>
     </group>
   </group>
+
+  <!-- rviz:=true: see the robot run (rviz/cemrl.rviz: robot model, tf, a camera following
+       base_link). Started here rather than through graph.launch so controller:=gait gets
+       it too; in the robot's namespace, so its robot_description is the one shown. -->
+  <arg name="rviz" default="false" doc="true: start rviz with rviz/cemrl.rviz (needs a display)"/>
+  <node if="$(arg rviz)" ns="$(arg ns)" pkg="rviz" type="rviz" name="rviz"
+        args="-d $(find cemrl_ros)/rviz/cemrl.rviz"/>
 </launch>
