@@ -28,13 +28,16 @@ import sys
 import threading
 import time
 
+import roslib.message
 import rospy
 
-try:
-    from cemrl_ros.msg import TaskBelief, Transition
-except ImportError as e:
-    sys.exit(f"belief_monitor: cannot import cemrl_ros.msg ({e}): source the workspace's "
-             "devel/setup.bash (or install/setup.bash) first")
+# Looked up as rostopic does, through the ROS package path: the message module exists
+# only in a built workspace (devel/ or install/), which must be sourced.
+Transition = roslib.message.get_message_class("cemrl_ros/Transition")
+TaskBelief = roslib.message.get_message_class("cemrl_ros/TaskBelief")
+if Transition is None or TaskBelief is None:
+    sys.exit("belief_monitor: no cemrl_ros/Transition or cemrl_ros/TaskBelief message: "
+             "source the workspace's devel/setup.bash (or install/setup.bash) first")
 
 
 class Series:
