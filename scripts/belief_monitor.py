@@ -60,6 +60,7 @@ class Series:
         self.arrivals_tr = collections.deque(maxlen=50)
         self.arrivals_be = collections.deque(maxlen=50)
         self.truth_seen = [math.inf, -math.inf]
+        self.topics = ("transition", "belief")  # as resolved, for the waiting message
 
     def _rel(self, stamp):
         t = stamp.to_sec()
@@ -135,6 +136,13 @@ def task_text(tr):
     return f"episode {tr.episode} step {tr.step}  task {task.name or '?'} #{task.index} [{params}]"
 
 
+def waiting_text(series, n_tr, n_be):
+    """What is missing, by topic name, while a topic has sent nothing (a wrong --ns shows
+    here); None once both flow."""
+    missing = [t for t, n in zip(series.topics, (n_tr, n_be)) if n == 0]
+    return "waiting for " + " and ".join(missing) if missing else None
+
+
 def belief_text(be):
     if be is None:
         return "belief ?"
@@ -185,7 +193,8 @@ def tty_rows(series, ns, width, chars):
     age_be = f"{now_wall - a_be:.1f} s ago" if a_be else "none yet"
     rows.append(f"transitions {n_tr} ({r_tr:.1f}/s, last {age_tr})   "
                 f"beliefs {n_be} ({r_be:.1f}/s, last {age_be})")
-    rows.append(task_text(last_tr) + "   " + belief_text(last_be))
+    rows.append(waiting_text(series, n_tr, n_be) or
+                task_text(last_tr) + "   " + belief_text(last_be))
     rows.append("")
     spark_w = max(10, width - LABEL_W - 2)
     now = max([s[0] for s in tr[-1:]] + [s[0] for s in be[-1:]] + [0.0])
@@ -356,7 +365,9 @@ def run_window(series, ns, args):
                 rows = [s for s in be if len(s[3]) > k]
                 p_lines[k].set_data([s[0] for s in rows], [s[3][k] for s in rows])
         ax_v.set_xlim(now - series.window, now + 0.02 * series.window)
-        title.set_text(f"ns {ns or '/'}   {task_text(last_tr)}   {belief_text(last_be)}\n"
+        state = waiting_text(series, n_tr, n_be) or \
+            task_text(last_tr) + "   " + belief_text(last_be)
+        title.set_text(f"ns {ns or '/'}   {state}\n"
                        f"transitions {n_tr} ({r_tr:.1f}/s)   beliefs {n_be} ({r_be:.1f}/s)")
         plt.pause(1.0 / args.rate)
     plt.close("all")
@@ -394,6 +405,7 @@ def main():
     series = Series(args.window)
     t_topic, b_topic = rospy.resolve_name(name(args.transition_topic)), \
         rospy.resolve_name(name(args.belief_topic))
+    series.topics = (t_topic, b_topic)
     rospy.Subscriber(t_topic, Transition, series.on_transition, queue_size=200)
     rospy.Subscriber(b_topic, TaskBelief, series.on_belief, queue_size=200)
     ns = args.ns or rospy.get_namespace()
