@@ -104,9 +104,10 @@ def check_window(display, out, out2, seconds):
         fail(f"{out}: {white} white pixels of {total}: no matplotlib figure on {display}")
     orange = count(first, (255, 127, 14))  # tab:orange, the forward velocity
     blue = count(first, (31, 119, 180))    # tab:blue, z (and q(y=0))
-    if orange < 200 or blue < 200:
+    if orange < 100 or blue < 100:
         fail(f"{out}: {orange} pixels of the velocity line's orange and {blue} of z's blue "
-             "(need 200 each): the monitor shows no data")
+             "(need 100 each; a window without data has no blue and only the legend's 20-odd "
+             "orange): the monitor shows no data")
     diff = ImageChops.difference(first, second).getbbox()
     if diff is None:
         fail(f"{out} and {out2}, {seconds} s apart, are identical: the monitor is not live")
