@@ -19,7 +19,7 @@
 # reason (and the tail of the log that explains it) otherwise. Everything it starts
 # (Xvfb, roslaunch and its nodes, the monitors, the tmux server) is ended on any exit.
 # DOCS_WAIT (seconds, default 30): --docs waits that long before the screenshots.
-# Takes about 30-45 s on 2 cores; needs `scripts/cemrl.sh build` first.
+# Takes 25-40 s on 2 cores (measured at load 17); needs `scripts/cemrl.sh build` first.
 set -uo pipefail
 export PATH=/usr/bin:/bin:/usr/sbin:/sbin:${PATH}
 export ROS_HOSTNAME=${ROS_HOSTNAME:-localhost}
