@@ -65,7 +65,7 @@ set +u
 source "$ws/devel/setup.bash"
 set -u
 
-xvfb_pid= launch_pid= window_pid=
+xvfb_pid='' launch_pid='' window_pid=''
 tmux_sock=cemrl_monitors_$$
 cleanup() {
   local rc=$?
@@ -167,10 +167,10 @@ for row in "^transitions [0-9]" "^episode [0-9]* step [0-9]*  task goal_velocity
 done
 n1=$(transitions_in "$out/tty_1.txt")
 n2=$(transitions_in "$out/tty_2.txt")
-[ -n "$n1" ] && [ -n "$n2" ] && [ "$n2" -gt "$n1" ] || {
+if [ -z "$n1" ] || [ -z "$n2" ] || [ "$n2" -le "$n1" ]; then
   cat "$out/tty_2.txt" >&2
   fail "the --tty view did not refresh: transitions ${n1:-?} then ${n2:-?} (captures $out/tty_1.txt, tty_2.txt)"
-}
+fi
 log "--tty view shows every row; transitions $n1 -> $n2"
 
 if [ "$docs" -eq 1 ]; then
