@@ -28,6 +28,11 @@ repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 ws=${CEMRL_WS:-$repo/.ws}
 docs=0
 if [ "${1:-}" = "--docs" ]; then docs=1; shift; fi
+# Checked before anything is made or started: nothing to clean up yet.
+[ -f "$ws/devel/setup.bash" ] || { echo "check_monitors: FAIL: no $ws/devel/setup.bash: run scripts/cemrl.sh build first (CEMRL_WS=$ws)" >&2; exit 1; }
+for prog in Xvfb tmux rviz roslaunch rostopic; do
+  command -v "$prog" >/dev/null || { echo "check_monitors: FAIL: $prog not installed (scripts/debian_packages.txt; scripts/cemrl.sh packages)" >&2; exit 1; }
+done
 keep=1
 if [ -n "${1:-}" ]; then
   out=$1
@@ -56,10 +61,6 @@ fail_log() {
   fail "$msg (files in $out)"
 }
 
-[ -f "$ws/devel/setup.bash" ] || { echo "check_monitors: FAIL: no $ws/devel/setup.bash: run scripts/cemrl.sh build first (CEMRL_WS=$ws)" >&2; exit 1; }
-for prog in Xvfb tmux rviz roslaunch rostopic; do
-  command -v "$prog" >/dev/null || { echo "check_monitors: FAIL: $prog not installed (scripts/debian_packages.txt; scripts/cemrl.sh packages)" >&2; exit 1; }
-done
 set +u
 # shellcheck disable=SC1091
 source "$ws/devel/setup.bash"
