@@ -129,6 +129,10 @@ case "$cmd" in
     # In a subshell: the sanitizer workspace below must not get this one as an underlay
     # (a program it lacks would be found here, uninstrumented).
     (ros_env; run_tests)
+    # What a person sees: rviz on the demo, the belief monitor's window and terminal
+    # view, under Xvfb (software OpenGL) and tmux (issue 43).
+    log "rviz and the belief monitor on the demo, under Xvfb and tmux (scripts/check_monitors.sh)"
+    CEMRL_WS=$ws "$repo/scripts/check_monitors.sh"
     # Every reader of outside data, fuzzed for a bounded time (FUZZ_SECONDS per target,
     # 20 by default; 0 replays the corpus and the crash regressions only).
     log "fuzzing (scripts/fuzz.sh)"
