@@ -14,7 +14,9 @@
   <arg name="trigger" default="time" doc="when the task changes: time (every 100-300 steps, visible at once), location (landmarks every 10-15 m, as in training), none, command (only ~set_task)"/>
   <arg name="seed" default="0" doc="seed of the episodes"/>
   <arg name="mode" default="realtime" doc="realtime (20 Hz, as a robot) or lockstep (as fast as the graph answers)"/>
-  <arg name="use_sim_time" default="false" doc="publish /clock and stamp with simulated time"/>
+  <arg name="use_sim_time" default="$(eval mode == 'lockstep')" doc="set /use_sim_time: ros::Time follows the sim's /clock and the sim stamps with simulated time; default: true in lockstep, false in realtime"/>
+  <arg name="publish_clock" default="$(arg use_sim_time)" doc="this robot's sim publishes /clock; with several robots under use_sim_time, false on all but one"/>
+  <arg name="frame_prefix" default="" doc="prefix of this robot's tf frames, e.g. robot_1/ (robot_1/base_link under the shared world); empty: none"/>
   <arg name="status_period" default="1.0" doc="seconds between status lines"/>
   <arg name="respawn" default="true" doc="restart a node that dies (sim, inference, policy, gait) after respawn_delay; false: a dead node stays dead (a dead sim ends the launch)"/>
   <arg name="respawn_delay" default="1.0" doc="seconds before a dead node is restarted"/>
@@ -30,6 +32,8 @@
     <arg name="trigger" value="$(arg trigger)"/>
     <arg name="seed" value="$(arg seed)"/>
     <arg name="use_sim_time" value="$(arg use_sim_time)"/>
+    <arg name="publish_clock" value="$(arg publish_clock)"/>
+    <arg name="frame_prefix" value="$(arg frame_prefix)"/>
     <arg name="status_period" value="$(arg status_period)"/>
     <arg name="respawn" value="$(arg respawn)"/>
     <arg name="respawn_delay" value="$(arg respawn_delay)"/>
@@ -42,6 +46,8 @@
       <arg name="trigger" value="$(arg trigger)"/>
       <arg name="seed" value="$(arg seed)"/>
       <arg name="use_sim_time" value="$(arg use_sim_time)"/>
+      <arg name="publish_clock" value="$(arg publish_clock)"/>
+      <arg name="frame_prefix" value="$(arg frame_prefix)"/>
       <arg name="status_period" value="$(arg status_period)"/>
       <arg name="respawn" value="$(arg respawn)"/>
       <arg name="respawn_delay" value="$(arg respawn_delay)"/>

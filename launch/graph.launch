@@ -23,7 +23,9 @@
   <arg name="task_split" default="test" doc="sim: draw tasks from the train or test task set"/>
   <arg name="trigger" default="" doc="sim: override the config's trigger mode: none, time, location, command (empty: keep)"/>
   <arg name="episode_length" default="" doc="sim: override the config's episode length in steps (empty: keep)"/>
-  <arg name="use_sim_time" default="false" doc="publish /clock and stamp with simulated time"/>
+  <arg name="use_sim_time" default="$(eval mode == 'lockstep')" doc="set /use_sim_time: ros::Time follows the sim's /clock and the sim stamps with simulated time; default: true in lockstep, false in realtime"/>
+  <arg name="publish_clock" default="$(arg use_sim_time)" doc="this robot's sim publishes /clock; with several robots under use_sim_time, false on all but one"/>
+  <arg name="frame_prefix" default="" doc="prefix of this robot's tf frames, e.g. robot_1/ (robot_1/base_link under the shared world); empty: none"/>
   <arg name="state_decimation" default="1" doc="sim: publish joint_states and tf every N-th step (1: every step)"/>
   <arg name="status_period" default="1.0" doc="sim: seconds between status lines in the log (0: none)"/>
   <arg name="respawn" default="true" doc="restart sim, inference and policy when one dies (after respawn_delay; the policy acts on its last belief meanwhile and says so at ERROR, the sim applies zeros); nodelets:=true: the manager and the nodelet loaders are restarted instead. false: they stay dead, and a dead sim (or manager) ends the launch"/>
@@ -39,6 +41,8 @@
     <arg name="rate" value="$(arg rate)"/>
     <arg name="action_timeout" value="$(arg action_timeout)"/>
     <arg name="use_sim_time" value="$(arg use_sim_time)"/>
+    <arg name="publish_clock" value="$(arg publish_clock)"/>
+    <arg name="frame_prefix" value="$(arg frame_prefix)"/>
     <arg name="seed" value="$(arg seed)"/>
     <arg name="task_split" value="$(arg task_split)"/>
     <arg name="trigger" value="$(arg trigger)"/>

@@ -13,7 +13,9 @@
   <arg name="mode" default="realtime" doc="realtime (fixed rate, latest action) or lockstep (wait for the answer to each transition)"/>
   <arg name="rate" default="" doc="control rate in Hz for realtime mode (empty: real time, 1 / the config's control step: 20 Hz for the cheetah and ant, 125 Hz for walker2d and hopper)"/>
   <arg name="action_timeout" default="0.5" doc="lockstep: seconds to wait for an action before applying zeros"/>
-  <arg name="use_sim_time" default="false" doc="publish /clock and stamp with simulated time"/>
+  <arg name="use_sim_time" default="$(eval mode == 'lockstep')" doc="set /use_sim_time: every node's ros::Time follows /clock, and the sim stamps with its simulated time (s since it started). Default: true in lockstep (simulated time runs ahead of the wall clock there), false in realtime"/>
+  <arg name="publish_clock" default="$(arg use_sim_time)" doc="this sim publishes /clock (its simulated time). Only one sim may: with several robots under use_sim_time set it false on all but one; theirs then stamp with their own simulated time, which in lockstep drifts from /clock (a sim that finds /clock already published publishes none and says so)"/>
+  <arg name="frame_prefix" default="" doc="prefix of this robot's tf frames, e.g. robot_1/: robot_1/base_link, robot_1/bthigh, ... under the shared world frame (sim's tf and joint_states frame_id, robot_state_publisher's tf_prefix); empty: base_link, ..."/>
   <arg name="seed" default="0" doc="seed of episode k is seed + k (reset noise, triggers, task draws)"/>
   <arg name="task_split" default="test" doc="draw tasks from the train or test task set"/>
   <arg name="trigger" default="" doc="override the config's trigger mode: none, time, location, command (empty: keep)"/>
@@ -40,6 +42,8 @@
       <param name="task_split" value="$(arg task_split)"/>
       <param name="status_period" value="$(arg status_period)"/>
       <param name="state_decimation" value="$(arg state_decimation)"/>
+      <param name="publish_clock" value="$(arg publish_clock)"/>
+      <param name="frame_prefix" value="$(arg frame_prefix)"/>
     </group>
     <!-- respawn and required exclude each other in roslaunch. -->
     <node unless="$(eval manager != '')" pkg="cemrl_ros" type="sim_node" name="sim"
@@ -50,6 +54,14 @@
           args="load cemrl_ros/SimNodelet $(arg manager)" output="$(arg output)"
           respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)"
           required="$(eval not respawn)"/>
-    <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"/>
+    <!-- Debian 12's robot_state_publisher (1.15.2) has tf_prefix (searched from its
+         private namespace up), not ROS 2's frame_prefix: "robot_1" gives robot_1/bthigh. -->
+    <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher">
+      <param name="tf_prefix" value="$(eval frame_prefix.strip('/'))"/>
+      <!-- Every joint state becomes tf (state_decimation sets their rate): its default
+           skips states less than 1 / publish_frequency (50 Hz) apart in stamp time, which
+           would leave the 125 Hz robots' tf without most of the transitions' stamps. -->
+      <param name="ignore_timestamp" value="true"/>
+    </node>
   </group>
 </launch>

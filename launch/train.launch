@@ -27,6 +27,9 @@
   <arg name="state_decimation" default="20" doc="sim: joint_states and tf every N-th step (lockstep runs thousands of steps/s; robot_state_publisher asks the master for tf_prefix on every joint state)"/>
   <arg name="status_period" default="1.0" doc="sim: seconds between status lines in the log (0: none)"/>
   <arg name="output" default="screen" doc="where the nodes log: screen or log"/>
+  <arg name="use_sim_time" default="true" doc="set /use_sim_time: ros::Time follows the sim's /clock and everything is stamped with simulated time (lockstep runs far ahead of the wall clock; false: wall clock at start + simulated time)"/>
+  <arg name="publish_clock" default="$(arg use_sim_time)" doc="this robot's sim publishes /clock; with several robots under use_sim_time, false on all but one"/>
+  <arg name="frame_prefix" default="" doc="prefix of this robot's tf frames, e.g. robot_1/ (robot_1/base_link under the shared world); empty: none"/>
 
   <!-- Any other controller stops roslaunch at once ("Unable to load file ...:
        controller_must_be_gait_or_policy") instead of leaving the sim unanswered. -->
@@ -37,6 +40,9 @@
     <arg name="robot" value="$(arg robot)"/>
     <arg name="config" value="$(arg config)"/>
     <arg name="mode" value="lockstep"/>
+    <arg name="use_sim_time" value="$(arg use_sim_time)"/>
+    <arg name="publish_clock" value="$(arg publish_clock)"/>
+    <arg name="frame_prefix" value="$(arg frame_prefix)"/>
     <arg name="action_timeout" value="$(arg action_timeout)"/>
     <arg name="seed" value="$(arg seed)"/>
     <arg name="task_split" value="$(arg task_split)"/>

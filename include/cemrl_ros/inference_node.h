@@ -44,6 +44,7 @@
 
 #include "cemrl/model/cemrl_model.h"
 #include "cemrl/model/task_inference.h"
+#include "cemrl_ros/wall_paced_diagnostics.h"
 #include "cemrl_ros/EncoderInfo.h"
 #include "cemrl_ros/TaskBelief.h"
 #include "cemrl_ros/Transition.h"
@@ -71,7 +72,7 @@ class InferenceNode {
   ros::CallbackQueue queue_;  // transitions, served by run()
   ros::Subscriber transition_sub_;
   ros::Publisher belief_pub_, info_pub_;
-  diagnostic_updater::Updater diagnostics_;
+  WallPacedDiagnostics diagnostics_;
   NodeLoop loop_;  // as given to run()
 
   // The model and everything that borrows from it; swapped by install().

@@ -69,6 +69,7 @@
 
 #include "cemrl/model/cemrl_model.h"
 #include "cemrl/train/latent_ablation.h"
+#include "cemrl_ros/wall_paced_diagnostics.h"
 #include "cemrl_ros/Action.h"
 #include "cemrl_ros/TaskBelief.h"
 #include "cemrl_ros/Transition.h"
@@ -106,7 +107,7 @@ class PolicyNode {
   ros::CallbackQueue queue_;  // transitions and beliefs, served by run()
   ros::Subscriber transition_sub_, belief_sub_;
   ros::Publisher action_pub_, effort_pub_;
-  diagnostic_updater::Updater diagnostics_;
+  WallPacedDiagnostics diagnostics_;
   NodeLoop loop_;  // as given to run()
 
   bool deterministic_ = true;

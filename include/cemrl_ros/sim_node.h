@@ -12,6 +12,7 @@
 #include <tf2_ros/transform_broadcaster.h>
 
 #include "cemrl/env/environment.h"
+#include "cemrl_ros/wall_paced_diagnostics.h"
 #include "cemrl_ros/Action.h"
 #include "cemrl_ros/ResetEpisode.h"
 #include "cemrl_ros/SetTask.h"
@@ -21,6 +22,12 @@
 #include "cemrl_ros/node_loop.h"
 
 namespace cemrl_ros {
+
+// A tf frame prefix as "robot_1/" ("" for none) from "robot_1", "/robot_1/" or "".
+std::string normalizeFramePrefix(const std::string& prefix);
+// The sim's frame prefix: ~frame_prefix, else the nearest tf_prefix parameter (what
+// robot_state_publisher reads), else none.
+std::string framePrefixParam(const ros::NodeHandle& pnh);
 
 // Runs one cemrl::Environment under ROS: publishes a Transition per control step plus
 // joint states, tf and /clock, and applies the Actions that answer them, either in
@@ -67,17 +74,19 @@ class SimNode {
   double startup_timeout_ = 10.0;
   uint64_t seed_ = 0;
   cemrl::TaskSplit split_ = cemrl::TaskSplit::Train;  // ~task_split, for tasks by index
-  bool publish_clock_ = false;
+  bool publish_clock_ = false;   // this sim publishes /clock
+  bool sim_time_stamps_ = false;  // stamps are simulated time (else wall at start + sim)
   double status_period_ = 1.0;
   int state_decimation_ = 1;  // joint_states and tf every N-th step
-  std::string world_frame_, base_frame_;
+  std::string world_frame_, base_frame_;  // base_frame_ with frame_prefix_
+  std::string frame_prefix_;              // "" or "robot_1/"
   ros::Time time_origin_;
 
   ros::Publisher transition_pub_, joint_state_pub_, clock_pub_;
   ros::Subscriber action_sub_;
   ros::ServiceServer reset_srv_, set_task_srv_, pause_srv_, inject_srv_;
   tf2_ros::TransformBroadcaster tf_broadcaster_;
-  diagnostic_updater::Updater diagnostics_;
+  WallPacedDiagnostics diagnostics_;
   NodeLoop loop_;  // as given to run()
 
   // The last published transition, which the next action must answer.

@@ -49,6 +49,7 @@
 #include <ros/ros.h>
 
 #include "cemrl/train/cemrl_trainer.h"
+#include "cemrl_ros/wall_paced_diagnostics.h"
 #include "cemrl_ros/SaveCheckpoint.h"
 #include "cemrl_ros/Transition.h"
 #include "cemrl_ros/transition_source.h"
@@ -92,8 +93,8 @@ class TrainerNode {
   std::vector<ros::Subscriber> subs_;
   ros::Publisher checkpoint_pub_;
   ros::ServiceServer save_srv_;
-  diagnostic_updater::Updater diagnostics_;
-  ros::Timer diag_timer_;
+  WallPacedDiagnostics diagnostics_;
+  ros::WallTimer diag_timer_;  // wall clock: simulated time may race or stand still
 
   // Arriving transitions wait here until the training thread takes them, so that
   // collection never waits for an update.

@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include <geometry_msgs/TransformStamped.h>
+#include <ros/master.h>
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/JointState.h>
 
@@ -12,6 +15,44 @@
 #include "cemrl_ros/yaml_params.h"
 
 namespace cemrl_ros {
+
+std::string normalizeFramePrefix(const std::string& prefix) {
+  std::string p = prefix;
+  while (!p.empty() && p.front() == '/') p.erase(p.begin());
+  while (!p.empty() && p.back() == '/') p.pop_back();
+  return p.empty() ? p : p + "/";
+}
+
+std::string framePrefixParam(const ros::NodeHandle& pnh) {
+  std::string prefix;
+  if (pnh.getParam("frame_prefix", prefix)) return normalizeFramePrefix(prefix);
+  // The old convention, which robot_state_publisher still follows: ~tf_prefix or the
+  // nearest tf_prefix up the namespaces, so that both name the same frames.
+  std::string key;
+  if (pnh.searchParam("tf_prefix", key) && pnh.getParam(key, prefix)) {
+    return normalizeFramePrefix(prefix);
+  }
+  return "";
+}
+
+namespace {
+// Nodes other than this one that the master lists as publishers of /clock.
+std::vector<std::string> otherClockPublishers() {
+  XmlRpc::XmlRpcValue args, result, payload;
+  args[0] = ros::this_node::getName();
+  std::vector<std::string> others;
+  if (!ros::master::execute("getSystemState", args, result, payload, true)) return others;
+  XmlRpc::XmlRpcValue& publishers = payload[0];
+  for (int i = 0; i < publishers.size(); ++i) {
+    if (static_cast<std::string>(publishers[i][0]) != "/clock") continue;
+    for (int j = 0; j < publishers[i][1].size(); ++j) {
+      const std::string node = publishers[i][1][j];
+      if (node != ros::this_node::getName()) others.push_back(node);
+    }
+  }
+  return others;
+}
+}  // namespace
 
 // diagnostics_ is named after the private namespace: inside a nodelet manager
 // ros::this_node would name the manager.
@@ -49,21 +90,49 @@ SimNode::SimNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh)
   }
   split_ = split == "test" ? cemrl::TaskSplit::Test : cemrl::TaskSplit::Train;
   env_->setTaskSplit(split_);
-  publish_clock_ = pnh_.param("publish_clock", nh_.param("/use_sim_time", false));
+  // Stamps: simulated time under /use_sim_time (or when this sim publishes /clock),
+  // else simulated time laid onto the wall clock from the node's start.
+  const bool use_sim_time = nh_.param("/use_sim_time", false);
+  publish_clock_ = pnh_.param("publish_clock", use_sim_time);
+  sim_time_stamps_ = use_sim_time || publish_clock_;
   status_period_ = pnh_.param("status_period", 1.0);
   state_decimation_ = pnh_.param("state_decimation", 1);
   if (state_decimation_ < 1) {
     throw std::invalid_argument("~state_decimation must be >= 1 (1: joint_states and tf every step)");
   }
   world_frame_ = pnh_.param<std::string>("world_frame", "world");
-  base_frame_ = pnh_.param<std::string>("base_frame", "base_link");
+  frame_prefix_ = framePrefixParam(pnh_);
+  base_frame_ = frame_prefix_ + pnh_.param<std::string>("base_frame", "base_link");
+  if (world_frame_.empty() || world_frame_[0] == '/' || base_frame_.empty() || base_frame_[0] == '/') {
+    throw std::invalid_argument("~world_frame and ~base_frame must be non-empty tf2 frame ids, "
+                                "without a leading '/' (got '" + world_frame_ + "', '" +
+                                base_frame_ + "')");
+  }
+  if (world_frame_ == base_frame_) {
+    throw std::invalid_argument("~world_frame and the (prefixed) ~base_frame are both '" +
+                                world_frame_ + "'");
+  }
   if (!(rate_ > 0) || !(action_timeout_ > 0) || !(action_hold_ > 0)) {
     throw std::invalid_argument("~rate, ~action_timeout and ~action_hold must be > 0");
   }
-  // With ~publish_clock (default /use_sim_time) the stamps are the simulated time
+  // Under /use_sim_time (or with ~publish_clock) the stamps are the simulated time
   // itself; otherwise simulated time is laid onto the wall clock from the node's start,
   // so tf and rosbag see plausible, still monotonic stamps.
-  time_origin_ = publish_clock_ ? ros::Time(0) : ros::Time(ros::WallTime::now().toSec());
+  time_origin_ = sim_time_stamps_ ? ros::Time(0) : ros::Time(ros::WallTime::now().toSec());
+  if (publish_clock_) {
+    // One /clock per ROS graph: a second publisher makes every node's ros::Time jump
+    // between two simulations' times. The first sim keeps it; this one stamps with its
+    // own simulated time and publishes none.
+    const std::vector<std::string> others = otherClockPublishers();
+    if (!others.empty()) {
+      publish_clock_ = false;
+      std::string names;
+      for (const std::string& n : others) names += (names.empty() ? "" : ", ") + n;
+      ROS_WARN_NAMED("sim", "sim: /clock is already published by %s: not publishing it from "
+                     "here (set publish_clock:=false on every robot but one); stamps are this "
+                     "sim's own simulated time", names.c_str());
+    }
+  }
 
   ros::NodeHandle qnh(nh_), qpnh(pnh_);
   qnh.setCallbackQueue(&queue_);
@@ -174,6 +243,7 @@ void SimNode::publish(const cemrl::Transition& t) {
   const mjData* d = env_->sim().data();
   sensor_msgs::JointState js;
   js.header.stamp = stamp;
+  js.header.frame_id = base_frame_;  // which robot: the joint names are the URDF's, unprefixed
   const auto& joints = env_->robot().actuatedJoints();
   for (int i = 0; i < static_cast<int>(joints.size()); ++i) {
     const int id = env_->sim().jointId(joints[i]);
@@ -377,6 +447,9 @@ void SimNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
     stat.summaryf(diagnostic_msgs::DiagnosticStatus::OK, "stepping at %.1f Hz", rate);
   }
   stat.add("mode", mode_ == Mode::Lockstep ? "lockstep" : "realtime");
+  stat.add("stamps", sim_time_stamps_ ? "simulated time" : "wall clock at start + simulated time");
+  stat.add("publishes /clock", publish_clock_ ? "yes" : "no");
+  stat.add("tf", world_frame_ + " -> " + base_frame_);
   stat.add("step rate (Hz)", rate);
   stat.add("real-time factor", rtf);
   stat.add("steps", steps_);

@@ -67,7 +67,8 @@ TrainerNode::TrainerNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh) 
   }
   diagnostics_.setHardwareID("cemrl_trainer");
   diagnostics_.add("training", this, &TrainerNode::diagnose);
-  diag_timer_ = nh_.createTimer(ros::Duration(1.0), [this](const ros::TimerEvent&) {
+  // Paced by ~diagnostic_period (wall s); the timer only polls.
+  diag_timer_ = nh_.createWallTimer(ros::WallDuration(0.1), [this](const ros::WallTimerEvent&) {
     diagnostics_.update();
   });
   if (epochs_ > 0) {
