@@ -5,8 +5,8 @@
        relative: `transition`, which is train_from_bag.launch's default bag_topic.
        rosbag writes BAG.active while it records and renames it to BAG when it is stopped
        cleanly (Ctrl-C). -->
-  <arg name="bag" default="$(optenv HOME /tmp)/.ros/cemrl_transitions.bag"
-       doc="output bag file (overwritten if it exists)"/>
+  <arg name="bag" default="$(eval optenv('ROS_HOME', optenv('HOME', '/tmp') + '/.ros') + '/cemrl_transitions.bag')"
+       doc="output bag file (overwritten if it exists); default $ROS_HOME/cemrl_transitions.bag ($ROS_HOME unset: ~/.ros)"/>
   <arg name="ns" default="/" doc="namespace of the robot whose topics are recorded, e.g. robot_1 (/: none)"/>
   <arg name="topics" default="transition belief"
        doc="space-separated topics to record, relative to ns (transition: cemrl_ros/Transition, belief: cemrl_ros/TaskBelief)"/>

@@ -12,7 +12,7 @@
        doc="YAML config for the sim (env section) and the trainer (all sections)"/>
   <arg name="robot" default="" doc="robot of robot_description (models/ROBOT.urdf), which must be the config's env.robot; empty: from the config file's name, see sim.launch"/>
   <arg name="out_dir" default=""
-       doc="trainer output directory (model.ckpt, checkpoint.ckpt, progress.csv); empty: the node's default ~/.ros/cemrl_trainer"/>
+       doc="trainer output directory (model.ckpt, checkpoint.ckpt, progress.csv); empty: the node's default $ROS_HOME/cemrl_trainer ($ROS_HOME unset: ~/.ros)"/>
   <arg name="ns" default="/" doc="namespace of the robot and its trainer, e.g. robot_1 (/: none)"/>
   <arg name="controller" default="gait"
        doc="what answers the transitions: gait (open-loop gait_node, until a policy is trained) or policy (inference_node + policy_node sampling actions, hot-reloading the trainer's checkpoints)"/>

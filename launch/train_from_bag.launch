@@ -16,7 +16,7 @@
   <arg name="config" default="$(find cemrl_ros)/config/cheetah_non_stationary_vel.yaml"
        doc="YAML config of the trainer (the bags must come from its env's robot)"/>
   <arg name="out_dir" default=""
-       doc="trainer output directory (model.ckpt, checkpoint.ckpt, progress.csv); empty: the node's default ~/.ros/cemrl_trainer"/>
+       doc="trainer output directory (model.ckpt, checkpoint.ckpt, progress.csv); empty: the node's default $ROS_HOME/cemrl_trainer ($ROS_HOME unset: ~/.ros)"/>
   <arg name="ns" default="/" doc="namespace of the trainer (its checkpoint topic and services)"/>
   <arg name="resume" default="false" doc="continue from out_dir's checkpoint (it holds the replay buffer)"/>
   <arg name="transitions_per_update" default="4000" doc="epochs:=0 only: new transitions between two updates"/>

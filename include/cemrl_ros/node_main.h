@@ -27,7 +27,7 @@ int nodeMain(int argc, char** argv, const char* name) {
       return node.run();
     }
   } catch (const std::exception& e) {
-    ROS_FATAL("%s: %s", name, e.what());
+    ROS_FATAL_NAMED(name, "%s: %s", name, e.what());
     return 1;
   }
 }

@@ -61,6 +61,9 @@ class TrainerNode {
   TrainerNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh);
   ~TrainerNode();
 
+  // ~out_dir's default: $ROS_HOME/cemrl_trainer ($HOME/.ros/cemrl_trainer without it).
+  static std::string defaultOutDir();
+
   // Serves until ROS shuts down; in batch mode until the batch is done. Returns the
   // process exit status.
   int run();

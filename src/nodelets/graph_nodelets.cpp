@@ -30,6 +30,8 @@ class NodeNodelet : public nodelet::Nodelet {
     // Each node serves its own queues on its own loop, which runs here in a thread of
     // its own: onInit has to return, and the manager's worker threads stay free for
     // whatever the node puts on the handles' default queue.
+    NODELET_DEBUG("%s: constructing the node in manager %s", getName().c_str(),
+                  ros::this_node::getName().c_str());
     try {
       node_ = std::make_unique<Node>(getMTNodeHandle(), getMTPrivateNodeHandle());
     } catch (const std::exception& e) {
@@ -42,6 +44,7 @@ class NodeNodelet : public nodelet::Nodelet {
       loop.spin_global_queue = false;  // the manager spins it
       try {
         node_->run(loop);
+        NODELET_DEBUG("%s: stopped", getName().c_str());
       } catch (const std::exception& e) {
         fail(e);
       }

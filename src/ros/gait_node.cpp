@@ -4,6 +4,10 @@
 
 namespace cemrl_ros {
 
+namespace {
+constexpr const char* kLog = "gait";  // ros.cemrl_ros.gait
+}  // namespace
+
 GaitNode::GaitNode(ros::NodeHandle nh, const ros::NodeHandle& pnh)
     : frequency_(pnh.param("frequency", 4.0)),
       amplitude_(pnh.param("amplitude", 0.6)),
@@ -24,14 +28,16 @@ void GaitNode::onTransition(const Transition::ConstPtr& msg) {
   const int joints = static_cast<int>(msg->action.size());
   if (joints != gait_->actionDim()) {
     if (phases_given_ || joints == 0) {
-      ROS_ERROR_THROTTLE(5.0, "gait: ~phases has %d entries but the robot's actions have %d; "
-                         "not answering", gait_->actionDim(), joints);
+      ROS_ERROR_THROTTLE_NAMED(5.0, kLog,
+                               "gait: ~phases has %d entries but the robot's actions have %d; "
+                               "not answering",
+                               gait_->actionDim(), joints);
       return;
     }
     gait_ = std::make_unique<cemrl::SineGait>(frequency_, amplitude_,
                                               cemrl::SineGait::defaultPhases(joints));
     action_ = Eigen::VectorXd::Zero(joints);
-    ROS_INFO("gait: %d joints, the default phases for them", joints);
+    ROS_INFO_NAMED(kLog, "gait: %d joints, the default phases for them", joints);
   }
   gait_->action(msg->header.stamp.toSec(), action_);
   Action out;

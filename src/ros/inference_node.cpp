@@ -5,6 +5,10 @@
 
 namespace cemrl_ros {
 
+namespace {
+constexpr const char* kLog = "inference";  // ros.cemrl_ros.inference
+}  // namespace
+
 // diagnostics_ is named after the private namespace: inside a nodelet manager
 // ros::this_node would name the manager.
 InferenceNode::InferenceNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh)
@@ -93,18 +97,18 @@ void InferenceNode::onTransition(const Transition::ConstPtr& msg) {
   std::lock_guard<std::mutex> lock(model_mutex_);
   if (!inference_) {
     ++no_model_;
-    ROS_WARN_THROTTLE(10.0,
-                      "inference: no checkpoint loaded yet: no belief for the "
-                      "transition of episode %u step %u (%lu so far)",
-                      msg->episode, msg->step, static_cast<unsigned long>(no_model_));
+    ROS_WARN_THROTTLE_NAMED(10.0, kLog,
+                            "inference: no checkpoint loaded yet: no belief for the "
+                            "transition of episode %u step %u (%lu so far)",
+                            msg->episode, msg->step, static_cast<unsigned long>(no_model_));
     return;
   }
   std::string reason;
   if (!transitionFromMsg(*msg, obs_dim_, action_dim_, input_, reason)) {
     if (rejected_.reject(reason, start.toSec())) {
-      ROS_WARN("inference: rejected transition (episode %u step %u): %s; %lu rejected so far",
-               msg->episode, msg->step, reason.c_str(),
-               static_cast<unsigned long>(rejected_.total()));
+      ROS_WARN_NAMED(
+          kLog, "inference: rejected transition (episode %u step %u): %s; %lu rejected so far",
+          msg->episode, msg->step, reason.c_str(), static_cast<unsigned long>(rejected_.total()));
     }
     return;
   }
@@ -114,10 +118,10 @@ void InferenceNode::onTransition(const Transition::ConstPtr& msg) {
     if (have_episode_ && msg->episode != episode_) {
       // The reset marker of this episode never came: the old context must not leak in.
       ++lost_resets_;
-      ROS_WARN_THROTTLE(5.0,
-                        "inference: episode %u began without a reset marker; context "
-                        "cleared",
-                        msg->episode);
+      ROS_WARN_THROTTLE_NAMED(5.0, kLog,
+                              "inference: episode %u began without a reset marker; context "
+                              "cleared",
+                              msg->episode);
       inference_->reset();
     }
     if (!msg->diverged) {

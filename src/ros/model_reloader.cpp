@@ -5,6 +5,12 @@
 
 namespace cemrl_ros {
 
+namespace {
+// ros.cemrl_ros.reload, for the reloaders of inference and policy alike (the text names
+// the node): a call site's logger is fixed at its first use.
+constexpr const char* kLog = "reload";
+}  // namespace
+
 ModelReloader::ModelReloader(const ros::NodeHandle& nh, const ros::NodeHandle& pnh,
                              std::string who, Install install)
     : nh_(nh), pnh_(pnh), who_(std::move(who)), install_(std::move(install)) {}
@@ -19,10 +25,10 @@ ModelReloader::~ModelReloader() {
 void ModelReloader::start() {
   const std::string path = pnh_.param<std::string>("checkpoint", "");
   if (path.empty()) {
-    ROS_INFO(
-        "%s: no ~checkpoint given: waiting for one on the checkpoint topic or the "
-        "load_checkpoint service",
-        who_.c_str());
+    ROS_INFO_NAMED(kLog,
+                   "%s: no ~checkpoint given: waiting for one on the checkpoint topic or the "
+                   "load_checkpoint service",
+                   who_.c_str());
   } else {
     std::string message;
     load(path, message);  // a refusal is logged there; the node waits for another one
@@ -57,11 +63,12 @@ bool ModelReloader::load(const std::string& path, std::string& message) {
     message = "refused: " + reason;
     const std::string keeping =
         have_model_ ? "keeping version " + std::to_string(version_) : "still no model";
-    ROS_ERROR("%s: refused %s; %s (%lu refused so far)", who_.c_str(), reason.c_str(),
-              keeping.c_str(), static_cast<unsigned long>(refused_));
+    ROS_ERROR_NAMED(kLog, "%s: refused %s; %s (%lu refused so far)", who_.c_str(), reason.c_str(),
+                    keeping.c_str(), static_cast<unsigned long>(refused_));
     return false;
   };
   if (path.empty()) return refuse("an empty checkpoint path");
+  ROS_DEBUG_NAMED(kLog, "%s: reading checkpoint '%s'", who_.c_str(), path.c_str());
 
   std::unique_ptr<cemrl::CemrlModel> model;
   try {
@@ -99,9 +106,9 @@ bool ModelReloader::load(const std::string& path, std::string& message) {
     last_load_seconds_ = seconds;
   }
   message = "loaded version " + std::to_string(version);
-  ROS_INFO("%s: loaded checkpoint '%s': version %u, K %d, D %d, T %d, in %.3f s", who_.c_str(),
-           path.c_str(), version, encoder.num_classes, encoder.latent_dim, encoder.context_length,
-           seconds);
+  ROS_INFO_NAMED(kLog, "%s: loaded checkpoint '%s': version %u, K %d, D %d, T %d, in %.3f s",
+                 who_.c_str(), path.c_str(), version, encoder.num_classes, encoder.latent_dim,
+                 encoder.context_length, seconds);
   return true;
 }
 
@@ -109,14 +116,18 @@ void ModelReloader::onCheckpoint(const CheckpointInfo::ConstPtr& msg) {
   {
     std::lock_guard<std::mutex> lock(state_mutex_);
     // The latched topic repeats itself on every reconnection: nothing new then.
-    if (have_model_ && msg->path == path_ && msg->version == version_) return;
+    if (have_model_ && msg->path == path_ && msg->version == version_) {
+      ROS_DEBUG_NAMED(kLog, "%s: checkpoint version %u announced again (latched): already loaded",
+                      who_.c_str(), msg->version);
+      return;
+    }
   }
-  ROS_INFO("%s: checkpoint version %u announced: %s", who_.c_str(), msg->version,
-           msg->path.c_str());
+  ROS_INFO_NAMED(kLog, "%s: checkpoint version %u announced: %s", who_.c_str(), msg->version,
+                 msg->path.c_str());
   std::string message;
   if (load(msg->path, message) && version() != msg->version) {
-    ROS_WARN("%s: '%s' holds version %u, announced as %u (using the file's)", who_.c_str(),
-             msg->path.c_str(), version(), msg->version);
+    ROS_WARN_NAMED(kLog, "%s: '%s' holds version %u, announced as %u (using the file's)",
+                   who_.c_str(), msg->path.c_str(), version(), msg->version);
   }
 }
 

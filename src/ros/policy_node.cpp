@@ -10,6 +10,10 @@
 namespace cemrl_ros {
 
 namespace {
+constexpr const char* kLog = "policy";  // ros.cemrl_ros.policy, node and nodelet alike
+}  // namespace
+
+namespace {
 double wallNow() { return ros::WallTime::now().toSec(); }
 }  // namespace
 
@@ -49,11 +53,12 @@ PolicyNode::PolicyNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh)
 
   std::string urdf_xml;
   if (!nh_.getParam("robot_description", urdf_xml)) {
-    ROS_WARN("policy: no robot_description parameter: publishing no effort commands");
+    ROS_WARN_NAMED(kLog, "policy: no robot_description parameter: publishing no effort commands");
   } else {
     urdf_ = std::make_unique<urdf::Model>();
     if (!urdf_->initString(urdf_xml)) {
-      ROS_WARN("policy: robot_description is not a valid URDF: publishing no effort commands");
+      ROS_WARN_NAMED(
+          kLog, "policy: robot_description is not a valid URDF: publishing no effort commands");
       urdf_.reset();
     }
   }
@@ -75,8 +80,8 @@ PolicyNode::PolicyNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh)
                                   ros::TransportHints().tcpNoDelay());
   belief_sub_ =
       qnh.subscribe("belief", 100, &PolicyNode::onBelief, this, ros::TransportHints().tcpNoDelay());
-  ROS_INFO("policy: %s actions, belief timeout %.3f s",
-           deterministic_ ? "deterministic" : "sampled", belief_timeout_);
+  ROS_INFO_NAMED(kLog, "policy: %s actions, belief timeout %.3f s",
+                 deterministic_ ? "deterministic" : "sampled", belief_timeout_);
 }
 
 void PolicyNode::run(const NodeLoop& loop) {
@@ -132,7 +137,8 @@ void PolicyNode::install(std::unique_ptr<cemrl::CemrlModel> model, const std::st
                                  std::to_string(act) + " actions");
       }
     } catch (const std::exception& e) {
-      ROS_WARN("policy: %s: publishing no effort commands for '%s'", e.what(), path.c_str());
+      ROS_WARN_NAMED(kLog, "policy: %s: publishing no effort commands for '%s'", e.what(),
+                     path.c_str());
       names.clear();
       limits.clear();
     }
@@ -177,19 +183,20 @@ void PolicyNode::onTransition(const Transition::ConstPtr& msg) {
   std::lock_guard<std::mutex> lock(model_mutex_);
   if (!model_) {
     ++no_model_;
-    ROS_WARN_THROTTLE(10.0,
-                      "policy: no checkpoint loaded yet: no action for episode %u step "
-                      "%u (%lu so far)",
-                      msg->episode, msg->step, static_cast<unsigned long>(no_model_));
+    ROS_WARN_THROTTLE_NAMED(10.0, kLog,
+                            "policy: no checkpoint loaded yet: no action for episode %u step "
+                            "%u (%lu so far)",
+                            msg->episode, msg->step, static_cast<unsigned long>(no_model_));
     return;
   }
   std::string reason;
   if (!transitionFromMsg(*msg, obs_dim_, action_dim_, input_, reason)) {
     last_rejected_ = &rejected_transitions_;
     if (rejected_transitions_.reject("transition: " + reason, received)) {
-      ROS_WARN("policy: rejected transition (episode %u step %u): %s; %lu rejected so far",
-               msg->episode, msg->step, reason.c_str(),
-               static_cast<unsigned long>(rejected_transitions_.total()));
+      ROS_WARN_NAMED(kLog,
+                     "policy: rejected transition (episode %u step %u): %s; %lu rejected so far",
+                     msg->episode, msg->step, reason.c_str(),
+                     static_cast<unsigned long>(rejected_transitions_.total()));
     }
     return;
   }
@@ -206,9 +213,9 @@ void PolicyNode::onBelief(const TaskBelief::ConstPtr& msg) {
   if (!beliefFromMsg(*msg, num_classes_, latent_dim_, z_, reason)) {
     last_rejected_ = &rejected_beliefs_;
     if (rejected_beliefs_.reject("belief: " + reason, wallNow())) {
-      ROS_WARN("policy: rejected belief (episode %u step %u): %s; %lu rejected so far",
-               msg->episode, msg->step, reason.c_str(),
-               static_cast<unsigned long>(rejected_beliefs_.total()));
+      ROS_WARN_NAMED(kLog, "policy: rejected belief (episode %u step %u): %s; %lu rejected so far",
+                     msg->episode, msg->step, reason.c_str(),
+                     static_cast<unsigned long>(rejected_beliefs_.total()));
     }
     return;
   }
@@ -220,20 +227,25 @@ void PolicyNode::onAnswer(const Transition& t, const Eigen::VectorXf& z, BeliefS
   if (source != BeliefSource::Own) {
     const bool last = source == BeliefSource::LastBelief;
     ++(last ? on_last_belief_ : on_prior_);
-    ROS_WARN_THROTTLE(5.0,
-                      "policy: no belief for episode %u step %u within %.3f s: acting on "
-                      "the %s",
-                      t.episode, t.step, belief_timeout_, last ? "last belief" : "prior (class 0)");
+    ROS_WARN_THROTTLE_NAMED(5.0, kLog,
+                            "policy: no belief for episode %u step %u within %.3f s: acting on "
+                            "the %s",
+                            t.episode, t.step, belief_timeout_,
+                            last ? "last belief" : "prior (class 0)");
   }
+  ROS_DEBUG_NAMED(kLog, "policy: episode %u step %u answered on %s", t.episode, t.step,
+                  source == BeliefSource::Own          ? "its own belief"
+                  : source == BeliefSource::LastBelief ? "the last belief (timeout)"
+                                                       : "the prior (no belief)");
   const uint64_t stale_run = pairing_->staleRun();
   period_stale_run_ = std::max(period_stale_run_, stale_run);
   if (stale_run > static_cast<uint64_t>(stale_error_ticks_)) {
     // A dead inference node leaves the robot on a task code that adapts to nothing:
     // worse than a late belief, and it does not end by itself.
-    ROS_ERROR_THROTTLE(5.0,
-                       "policy: %lu actions in a row without a fresh belief (limit %d): is "
-                       "inference_node running and publishing on belief?",
-                       static_cast<unsigned long>(stale_run), stale_error_ticks_);
+    ROS_ERROR_THROTTLE_NAMED(5.0, kLog,
+                             "policy: %lu actions in a row without a fresh belief (limit %d): is "
+                             "inference_node running and publishing on belief?",
+                             static_cast<unsigned long>(stale_run), stale_error_ticks_);
   }
   act(t, z, received);
 }

@@ -16,6 +16,15 @@
 
 namespace cemrl_ros {
 
+namespace {
+// Loggers: ros.cemrl_ros.sim, and its status line on its own child logger so that a
+// user can turn that off alone (`rosconsole set /sim ros.cemrl_ros.sim.status warn`).
+// The same names in the node and the nodelet: ROS_*_NAMED fixes a call site's logger
+// at its first use, so a per-instance name would be the first instance's for all.
+constexpr const char* kLog = "sim";
+constexpr const char* kStatusLog = "sim.status";
+}  // namespace
+
 std::string normalizeFramePrefix(const std::string& prefix) {
   std::string p = prefix;
   while (!p.empty() && p.front() == '/') p.erase(p.begin());
@@ -128,9 +137,11 @@ SimNode::SimNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh)
       publish_clock_ = false;
       std::string names;
       for (const std::string& n : others) names += (names.empty() ? "" : ", ") + n;
-      ROS_WARN_NAMED("sim", "sim: /clock is already published by %s: not publishing it from "
+      ROS_WARN_NAMED(kLog,
+                     "sim: /clock is already published by %s: not publishing it from "
                      "here (set publish_clock:=false on every robot but one); stamps are this "
-                     "sim's own simulated time", names.c_str());
+                     "sim's own simulated time",
+                     names.c_str());
     }
   }
 
@@ -150,7 +161,7 @@ SimNode::SimNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh)
   // Off by default: a running robot must not offer a service that breaks its physics.
   if (pnh_.param("fault_injection", false)) {
     inject_srv_ = qpnh.advertiseService("inject_divergence", &SimNode::onInjectDivergence, this);
-    ROS_WARN("sim: fault injection enabled (~inject_divergence); for tests only");
+    ROS_WARN_NAMED(kLog, "sim: fault injection enabled (~inject_divergence); for tests only");
   }
 
   diagnostics_.setHardwareID("cemrl_sim/" + env_->config().robot);
@@ -161,10 +172,10 @@ SimNode::SimNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh)
   for (const cemrl::TaskFamily f : env_->config().tasks.baseTasks()) {
     families += (families.empty() ? "" : "+") + cemrl::toString(f);
   }
-  ROS_INFO("sim: %s, %s mode, tasks %s, trigger %s, %d steps/episode, dt %.3f s",
-           env_->config().robot.c_str(), mode.c_str(), families.c_str(),
-           cemrl::toString(env_->config().trigger.mode).c_str(),
-           env_->config().episode_length, env_->dt());
+  ROS_INFO_NAMED(kLog, "sim: %s, %s mode, tasks %s, trigger %s, %d steps/episode, dt %.3f s",
+                 env_->config().robot.c_str(), mode.c_str(), families.c_str(),
+                 cemrl::toString(env_->config().trigger.mode).c_str(),
+                 env_->config().episode_length, env_->dt());
 }
 
 void SimNode::run(const NodeLoop& loop) {
@@ -194,6 +205,8 @@ void SimNode::startEpisode(const std::optional<cemrl::Task>& task) {
   const cemrl::Transition& t = env_->reset(seed_ + episodes_, task);
   ++episodes_;
   episode_return_ = 0.0;
+  ROS_DEBUG_NAMED(kLog, "sim: episode %lu starts: %s%s", static_cast<unsigned long>(episodes_),
+                  env_->currentTask().describe().c_str(), task ? " (commanded)" : "");
   publish(t);
 }
 
@@ -210,13 +223,13 @@ void SimNode::stepOnce(const Eigen::VectorXd& action) {
   logStatus(t);
   if (t.diverged) {
     ++diverged_;
-    ROS_WARN("sim: physics diverged in episode %lu at step %d; starting a new episode",
-             static_cast<unsigned long>(t.episode), t.step);
+    ROS_WARN_NAMED(kLog, "sim: physics diverged in episode %lu at step %d; starting a new episode",
+                   static_cast<unsigned long>(t.episode), t.step);
   }
   if (env_->episodeOver()) {
     final_stamp_ = awaited_stamp_;
-    ROS_INFO("sim: episode %lu ended after %d steps, return %.1f",
-             static_cast<unsigned long>(t.episode), t.step, episode_return_);
+    ROS_INFO_NAMED(kLog, "sim: episode %lu ended after %d steps, return %.1f",
+                   static_cast<unsigned long>(t.episode), t.step, episode_return_);
     startEpisode(std::nullopt);
   }
 }
@@ -295,8 +308,9 @@ void SimNode::runLockstep() {
     if (pending_reset_ || paused_ || !loop_.running()) continue;
     if (!awaited_answered_) {
       ++timeouts_;
-      ROS_WARN_THROTTLE(5.0, "sim: no action for step %u within %.2f s: applying zeros (%lu so far)",
-                        msg_.step, action_timeout_, static_cast<unsigned long>(timeouts_));
+      ROS_WARN_THROTTLE_NAMED(
+          5.0, kLog, "sim: no action for step %u within %.2f s: applying zeros (%lu so far)",
+          msg_.step, action_timeout_, static_cast<unsigned long>(timeouts_));
       action_.setZero();
     }
     stepOnce(action_);
@@ -332,10 +346,12 @@ void SimNode::logStatus(const cemrl::Transition& t) {
   const bool velocity = t.task.family == cemrl::TaskFamily::GoalVelocity;
   std::string task = t.task.name();  // "goal velocity", "rollover", "stand up", ...
   std::replace(task.begin(), task.end(), '_', ' ');
-  ROS_INFO("episode %lu step %4d | %s %+.2f%s | velocity %+.2f m/s | reward %+.3f | return %.1f",
-           static_cast<unsigned long>(t.episode), t.step, task.c_str(),
-           t.task.params.empty() ? 0.0 : t.task.params[0], velocity ? " m/s" : "",
-           t.forward_velocity, t.reward, episode_return_);
+  ROS_INFO_NAMED(
+      kStatusLog,
+      "episode %lu step %4d | %s %+.2f%s | velocity %+.2f m/s | reward %+.3f | return %.1f",
+      static_cast<unsigned long>(t.episode), t.step, task.c_str(),
+      t.task.params.empty() ? 0.0 : t.task.params[0], velocity ? " m/s" : "", t.forward_velocity,
+      t.reward, episode_return_);
 }
 
 void SimNode::onAction(const Action::ConstPtr& msg) {
@@ -343,8 +359,8 @@ void SimNode::onAction(const Action::ConstPtr& msg) {
   std::string reason;
   if (!actionFromMsg(*msg, env_->actionDim(), action, reason)) {
     if (invalid_.reject(reason, ros::WallTime::now().toSec())) {
-      ROS_WARN("sim: rejected action (%s); %lu rejected so far", reason.c_str(),
-               static_cast<unsigned long>(invalid_.total()));
+      ROS_WARN_NAMED(kLog, "sim: rejected action (%s); %lu rejected so far", reason.c_str(),
+                     static_cast<unsigned long>(invalid_.total()));
     }
     return;
   }
@@ -354,6 +370,9 @@ void SimNode::onAction(const Action::ConstPtr& msg) {
     if (msg->header.stamp == final_stamp_) return;
     if (msg->header.stamp != awaited_stamp_ || awaited_answered_) {
       ++late_;
+      ROS_DEBUG_NAMED(kLog, "sim: late or duplicate action for stamp %.3f (awaiting %.3f%s)",
+                      msg->header.stamp.toSec(), awaited_stamp_.toSec(),
+                      awaited_answered_ ? ", answered" : "");
       return;
     }
     awaited_answered_ = true;
@@ -381,12 +400,12 @@ bool SimNode::onReset(ResetEpisode::Request& req, ResetEpisode::Response& res) {
                   (task ? task->describe() : std::string("a drawn task"));
     if (!warning.empty()) {
       res.message += "; " + warning;
-      ROS_WARN("sim: %s", res.message.c_str());
+      ROS_WARN_NAMED(kLog, "sim: %s", res.message.c_str());
     }
   } catch (const std::exception& e) {
     res.success = false;
     res.message = e.what();
-    ROS_WARN("sim: reset_episode refused: %s", e.what());
+    ROS_WARN_NAMED(kLog, "sim: reset_episode refused: %s", e.what());
   }
   return true;
 }
@@ -399,21 +418,22 @@ bool SimNode::onSetTask(SetTask::Request& req, SetTask::Response& res) {
     res.success = true;
     res.message = "task " + commanded.task.describe() + " applies from the next step";
     if (commanded.warning.empty()) {
-      ROS_INFO("sim: %s", res.message.c_str());
+      ROS_INFO_NAMED(kLog, "sim: %s", res.message.c_str());
     } else {
       res.message += "; " + commanded.warning;
-      ROS_WARN("sim: %s", res.message.c_str());
+      ROS_WARN_NAMED(kLog, "sim: %s", res.message.c_str());
     }
   } catch (const std::exception& e) {
     res.success = false;
     res.message = e.what();
-    ROS_WARN("sim: set_task refused: %s", e.what());
+    ROS_WARN_NAMED(kLog, "sim: set_task refused: %s", e.what());
   }
   return true;
 }
 
 bool SimNode::onPause(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
   paused_ = req.data;
+  ROS_DEBUG_NAMED(kLog, "sim: %s", paused_ ? "paused" : "resumed");
   res.success = true;
   res.message = paused_ ? "paused" : "running";
   return true;

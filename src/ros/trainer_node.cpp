@@ -1,5 +1,7 @@
 #include "cemrl_ros/trainer_node.h"
 
+#include "cemrl_ros/ros_home.h"
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -14,11 +16,19 @@
 namespace cemrl_ros {
 
 namespace {
+// ros.cemrl_ros.trainer; the periodic buffer line on its own child logger.
+constexpr const char* kLog = "trainer";
+constexpr const char* kProgressLog = "trainer.progress";
+}  // namespace
+
+namespace {
 // Transitions the trainer may fall behind by, per topic, before ROS drops any: about 5 s
 // of two robots in lockstep, so that a stalled moment (a checkpoint write, a busy CPU)
 // costs no data.
 constexpr uint32_t kLiveQueue = 10000;
 }  // namespace
+
+std::string TrainerNode::defaultOutDir() { return rosHome() + "/cemrl_trainer"; }
 
 TrainerNode::TrainerNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh) : nh_(nh), pnh_(pnh) {
   std::string config_file;
@@ -26,9 +36,7 @@ TrainerNode::TrainerNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh) 
     throw std::invalid_argument("~config_file is required (a YAML config as for cemrl_train)");
   }
   config_ = cemrl::CemrlConfig::fromFile(config_file);
-  const char* home = std::getenv("HOME");
-  const std::string out_dir =
-      pnh_.param<std::string>("out_dir", std::string(home ? home : "/tmp") + "/.ros/cemrl_trainer");
+  const std::string out_dir = pnh_.param<std::string>("out_dir", defaultOutDir());
   bags_ = stringListParam(pnh_, "bags", {});
   bag_topic_ = pnh_.param<std::string>("bag_topic", "transition");
   transitions_per_update_ = pnh_.param("transitions_per_update", 4000);
@@ -72,11 +80,12 @@ TrainerNode::TrainerNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh) 
     diagnostics_.update();
   });
   if (epochs_ > 0) {
-    ROS_INFO("trainer: batch of %d epochs on %zu bag(s), out %s", epochs_, bags_.size(),
-             out_dir.c_str());
+    ROS_INFO_NAMED(kLog, "trainer: batch of %d epochs on %zu bag(s), out %s", epochs_, bags_.size(),
+                   out_dir.c_str());
   } else {
-    ROS_INFO("trainer: %zu live topic(s), %zu bag(s), update every %d transitions, out %s",
-             topics.size(), bags_.size(), transitions_per_update_, out_dir.c_str());
+    ROS_INFO_NAMED(kLog,
+                   "trainer: %zu live topic(s), %zu bag(s), update every %d transitions, out %s",
+                   topics.size(), bags_.size(), transitions_per_update_, out_dir.c_str());
   }
   // A fresh run can publish its untrained model so that a sampling policy collects the
   // first data with it (what cemrl_train's first epoch does); otherwise the policy has
@@ -106,8 +115,9 @@ void TrainerNode::stage(const Transition& msg, uint32_t source, const std::strin
       return;
     case EntryStatus::Rejected:
       ++rejected_;
-      ROS_WARN_THROTTLE(5.0, "trainer: rejected a transition from %s: %s (%lu rejected)",
-                        origin.c_str(), reason.c_str(), static_cast<unsigned long>(rejected_));
+      ROS_WARN_THROTTLE_NAMED(
+          5.0, kLog, "trainer: rejected a transition from %s: %s (%lu rejected)", origin.c_str(),
+          reason.c_str(), static_cast<unsigned long>(rejected_));
       return;
     case EntryStatus::Ok:
       break;
@@ -133,7 +143,8 @@ void TrainerNode::readBags() {
         return strip(c->topic) == wanted;
       });
       if (view.size() == 0) {
-        ROS_ERROR("trainer: bag '%s' has no messages on '%s'", bags_[i].c_str(), bag_topic_.c_str());
+        ROS_ERROR_NAMED(kLog, "trainer: bag '%s' has no messages on '%s'", bags_[i].c_str(),
+                        bag_topic_.c_str());
         continue;
       }
       size_t count = 0, corrupt = 0;
@@ -143,8 +154,8 @@ void TrainerNode::readBags() {
       for (const rosbag::MessageInstance& m : view) {
         const BagDecode verdict = decodeBagTransition(m, scratch, msg, reason);
         if (verdict == BagDecode::WrongType) {
-          ROS_ERROR("trainer: bag '%s' topic '%s' holds %s", bags_[i].c_str(), bag_topic_.c_str(),
-                    reason.c_str());
+          ROS_ERROR_NAMED(kLog, "trainer: bag '%s' topic '%s' holds %s", bags_[i].c_str(),
+                          bag_topic_.c_str(), reason.c_str());
           break;
         }
         if (verdict == BagDecode::Corrupt) {
@@ -153,22 +164,23 @@ void TrainerNode::readBags() {
           ++rejected_;
           ++corrupt_;
           ++corrupt;
-          ROS_ERROR_THROTTLE(5.0, "trainer: bag '%s': refused corrupt message %zu on '%s': %s",
-                             bags_[i].c_str(), count + corrupt, bag_topic_.c_str(),
-                             reason.c_str());
+          ROS_ERROR_THROTTLE_NAMED(
+              5.0, kLog, "trainer: bag '%s': refused corrupt message %zu on '%s': %s",
+              bags_[i].c_str(), count + corrupt, bag_topic_.c_str(), reason.c_str());
           continue;
         }
         stage(msg, source, "bag " + bags_[i]);
         ++count;
       }
       if (corrupt > 0) {
-        ROS_ERROR("trainer: bag '%s': %zu corrupt message(s) refused", bags_[i].c_str(), corrupt);
+        ROS_ERROR_NAMED(kLog, "trainer: bag '%s': %zu corrupt message(s) refused", bags_[i].c_str(),
+                        corrupt);
       }
-      ROS_INFO("trainer: read %zu transitions from '%s'", count, bags_[i].c_str());
+      ROS_INFO_NAMED(kLog, "trainer: read %zu transitions from '%s'", count, bags_[i].c_str());
     } catch (const rosbag::BagException& e) {
-      ROS_ERROR("trainer: cannot read bag '%s': %s", bags_[i].c_str(), e.what());
+      ROS_ERROR_NAMED(kLog, "trainer: cannot read bag '%s': %s", bags_[i].c_str(), e.what());
     } catch (const std::exception& e) {  // e.g. a corrupt message inside a valid bag
-      ROS_ERROR("trainer: bag '%s' is damaged: %s", bags_[i].c_str(), e.what());
+      ROS_ERROR_NAMED(kLog, "trainer: bag '%s' is damaged: %s", bags_[i].c_str(), e.what());
     }
   }
 }
@@ -191,16 +203,18 @@ void TrainerNode::runUpdate() {
     ++updates_;
     last_update_seconds_ = log.epoch_seconds;
     if (log.epoch % config_.train.checkpoint_every == 0) announce();
-    ROS_INFO("trainer: update %d | %lu env steps | elbo %.3f (%d steps) | q1 %.3f | alpha %.3f"
-             " | eval %.1f | %.1f s",
-             log.epoch, static_cast<unsigned long>(log.env_steps), log.reconstruction.train_loss,
-             log.reconstruction.steps, log.sac.q1_loss, log.sac.alpha,
-             log.eval_switch.mean_return, log.epoch_seconds);
+    ROS_INFO_NAMED(
+        kLog,
+        "trainer: update %d | %lu env steps | elbo %.3f (%d steps) | q1 %.3f | alpha %.3f"
+        " | eval %.1f | %.1f s",
+        log.epoch, static_cast<unsigned long>(log.env_steps), log.reconstruction.train_loss,
+        log.reconstruction.steps, log.sac.q1_loss, log.sac.alpha, log.eval_switch.mean_return,
+        log.epoch_seconds);
   } catch (const std::exception& e) {
     // A failed update (no usable contexts yet, a full disk) must not end the node; the
     // last checkpoint stays what the other nodes use.
     ++failed_updates_;
-    ROS_ERROR("trainer: update failed (%s); keeping the last checkpoint", e.what());
+    ROS_ERROR_NAMED(kLog, "trainer: update failed (%s); keeping the last checkpoint", e.what());
   }
 }
 
@@ -257,37 +271,41 @@ void TrainerNode::runBatch() {
       ++added;
     } catch (const std::exception& ex) {
       ++rejected_;
-      ROS_WARN_THROTTLE(5.0, "trainer: buffer refused a transition: %s", ex.what());
+      ROS_WARN_THROTTLE_NAMED(5.0, kLog, "trainer: buffer refused a transition: %s", ex.what());
     }
   }
   batch.clear();
   env_steps_ = trainer_->model().env_steps;
   if (added == 0) {
     if (received_ == 0) {
-      ROS_FATAL("trainer: none of the %zu bag(s) could be read or had transitions on '%s' "
-                "(see the errors above): nothing to train on",
-                bags_.size(), bag_topic_.c_str());
+      ROS_FATAL_NAMED(kLog,
+                      "trainer: none of the %zu bag(s) could be read or had transitions on '%s' "
+                      "(see the errors above): nothing to train on",
+                      bags_.size(), bag_topic_.c_str());
     } else {
-      ROS_FATAL("trainer: none of the %lu transitions read from the bags fit the config "
-                "(%lu rejected, %lu reset markers or diverged; see the warnings above): "
-                "nothing to train on",
-                static_cast<unsigned long>(received_.load()),
-                static_cast<unsigned long>(rejected_.load()),
-                static_cast<unsigned long>(skipped_.load()));
+      ROS_FATAL_NAMED(kLog,
+                      "trainer: none of the %lu transitions read from the bags fit the config "
+                      "(%lu rejected, %lu reset markers or diverged; see the warnings above): "
+                      "nothing to train on",
+                      static_cast<unsigned long>(received_.load()),
+                      static_cast<unsigned long>(rejected_.load()),
+                      static_cast<unsigned long>(skipped_.load()));
     }
     finish(1);
     return;
   }
   if (static_cast<uint64_t>(trainer_->buffer().size()) < added) {
-    ROS_WARN("trainer: the replay buffer keeps %lu of the bags' %lu transitions "
-             "(train.buffer_capacity)",
-             static_cast<unsigned long>(trainer_->buffer().size()),
-             static_cast<unsigned long>(added));
+    ROS_WARN_NAMED(kLog,
+                   "trainer: the replay buffer keeps %lu of the bags' %lu transitions "
+                   "(train.buffer_capacity)",
+                   static_cast<unsigned long>(trainer_->buffer().size()),
+                   static_cast<unsigned long>(added));
   }
-  ROS_INFO("trainer: %lu transitions from %zu bag(s) in the buffer; %d epochs of up to %d "
-           "ELBO steps and %d SAC updates each",
-           static_cast<unsigned long>(added), bags_.size(), epochs_,
-           config_.reconstruction.max_steps, config_.train.sac_steps);
+  ROS_INFO_NAMED(kLog,
+                 "trainer: %lu transitions from %zu bag(s) in the buffer; %d epochs of up to %d "
+                 "ELBO steps and %d SAC updates each",
+                 static_cast<unsigned long>(added), bags_.size(), epochs_,
+                 config_.reconstruction.max_steps, config_.train.sac_steps);
 
   const ros::WallTime start = ros::WallTime::now();
   cemrl::EpochLog log;
@@ -298,7 +316,7 @@ void TrainerNode::runBatch() {
       log = trainer_->update();
     } catch (const std::exception& e) {
       ++failed_updates_;
-      ROS_FATAL("trainer: epoch %d/%d failed: %s", done_epochs + 1, epochs_, e.what());
+      ROS_FATAL_NAMED(kLog, "trainer: epoch %d/%d failed: %s", done_epochs + 1, epochs_, e.what());
       finish(1);
       return;
     }
@@ -308,30 +326,32 @@ void TrainerNode::runBatch() {
     if (saved) announce();
     const double elapsed = (ros::WallTime::now() - start).toSec();
     const int left = epochs_ - done_epochs - 1;
-    ROS_INFO("trainer: epoch %d/%d (model epoch %d) | elbo %.3f (%d steps) | q1 %.3f | "
-             "alpha %.3f | %.1f s | elapsed %s | ETA %s",
-             done_epochs + 1, epochs_, log.epoch, log.reconstruction.train_loss,
-             log.reconstruction.steps, log.sac.q1_loss, log.sac.alpha, log.epoch_seconds,
-             duration(elapsed).c_str(), duration(elapsed / (done_epochs + 1) * left).c_str());
+    ROS_INFO_NAMED(kLog,
+                   "trainer: epoch %d/%d (model epoch %d) | elbo %.3f (%d steps) | q1 %.3f | "
+                   "alpha %.3f | %.1f s | elapsed %s | ETA %s",
+                   done_epochs + 1, epochs_, log.epoch, log.reconstruction.train_loss,
+                   log.reconstruction.steps, log.sac.q1_loss, log.sac.alpha, log.epoch_seconds,
+                   duration(elapsed).c_str(), duration(elapsed / (done_epochs + 1) * left).c_str());
   }
   const bool complete = done_epochs == epochs_;
   try {
     if (!saved) trainer_->saveCheckpoint();
     if (ros::ok()) announce();
   } catch (const std::exception& e) {
-    ROS_FATAL("trainer: writing the final checkpoint failed: %s", e.what());
+    ROS_FATAL_NAMED(kLog, "trainer: writing the final checkpoint failed: %s", e.what());
     finish(1);
     return;
   }
   if (complete) {
-    ROS_INFO("trainer: done: %d epochs in %s; final checkpoint %s (version %u, epoch %d, %lu "
-             "env steps)",
-             epochs_, duration((ros::WallTime::now() - start).toSec()).c_str(),
-             trainer_->modelPath().c_str(), trainer_->model().version, trainer_->epoch(),
-             static_cast<unsigned long>(trainer_->model().env_steps));
+    ROS_INFO_NAMED(kLog,
+                   "trainer: done: %d epochs in %s; final checkpoint %s (version %u, epoch %d, %lu "
+                   "env steps)",
+                   epochs_, duration((ros::WallTime::now() - start).toSec()).c_str(),
+                   trainer_->modelPath().c_str(), trainer_->model().version, trainer_->epoch(),
+                   static_cast<unsigned long>(trainer_->model().env_steps));
   } else {
-    ROS_WARN("trainer: stopped after %d of %d epochs; checkpoint of that state: %s",
-             done_epochs, epochs_, trainer_->modelPath().c_str());
+    ROS_WARN_NAMED(kLog, "trainer: stopped after %d of %d epochs; checkpoint of that state: %s",
+                   done_epochs, epochs_, trainer_->modelPath().c_str());
   }
   finish(complete ? 0 : 1);
 }
@@ -359,7 +379,7 @@ void TrainerNode::trainLoop() {
         ++since_update_;
       } catch (const std::exception& ex) {
         ++rejected_;
-        ROS_WARN_THROTTLE(5.0, "trainer: buffer refused a transition: %s", ex.what());
+        ROS_WARN_THROTTLE_NAMED(5.0, kLog, "trainer: buffer refused a transition: %s", ex.what());
       }
       // Checked per transition, so that a whole bag is not a single update.
       if (trainer_->buffer().size() >= min_transitions_ &&
@@ -387,12 +407,13 @@ void TrainerNode::trainLoop() {
     }
     if ((ros::WallTime::now() - last_progress).toSec() > progress_period_) {
       last_progress = ros::WallTime::now();
-      ROS_INFO("trainer: %lu transitions in the buffer, %lu until the next update",
-               static_cast<unsigned long>(trainer_->buffer().size()),
-               static_cast<unsigned long>(std::max<int64_t>(
-                   0, std::max<int64_t>(
-                          transitions_per_update_ - static_cast<int64_t>(since_update_),
-                          min_transitions_ - static_cast<int64_t>(trainer_->buffer().size())))));
+      ROS_INFO_NAMED(
+          kProgressLog, "trainer: %lu transitions in the buffer, %lu until the next update",
+          static_cast<unsigned long>(trainer_->buffer().size()),
+          static_cast<unsigned long>(std::max<int64_t>(
+              0, std::max<int64_t>(
+                     transitions_per_update_ - static_cast<int64_t>(since_update_),
+                     min_transitions_ - static_cast<int64_t>(trainer_->buffer().size())))));
     }
   }
 }
