@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include <geometry_msgs/TransformStamped.h>
+#include <ros/master.h>
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/JointState.h>
 
@@ -12,6 +15,53 @@
 #include "cemrl_ros/yaml_params.h"
 
 namespace cemrl_ros {
+
+namespace {
+// Loggers: ros.cemrl_ros.sim, and its status line on its own child logger so that a
+// user can turn that off alone (`rosconsole set /sim ros.cemrl_ros.sim.status warn`).
+// The same names in the node and the nodelet: ROS_*_NAMED fixes a call site's logger
+// at its first use, so a per-instance name would be the first instance's for all.
+constexpr const char* kLog = "sim";
+constexpr const char* kStatusLog = "sim.status";
+}  // namespace
+
+std::string normalizeFramePrefix(const std::string& prefix) {
+  std::string p = prefix;
+  while (!p.empty() && p.front() == '/') p.erase(p.begin());
+  while (!p.empty() && p.back() == '/') p.pop_back();
+  return p.empty() ? p : p + "/";
+}
+
+std::string framePrefixParam(const ros::NodeHandle& pnh) {
+  std::string prefix;
+  if (pnh.getParam("frame_prefix", prefix)) return normalizeFramePrefix(prefix);
+  // The old convention, which robot_state_publisher still follows: ~tf_prefix or the
+  // nearest tf_prefix up the namespaces, so that both name the same frames.
+  std::string key;
+  if (pnh.searchParam("tf_prefix", key) && pnh.getParam(key, prefix)) {
+    return normalizeFramePrefix(prefix);
+  }
+  return "";
+}
+
+namespace {
+// Nodes other than this one that the master lists as publishers of /clock.
+std::vector<std::string> otherClockPublishers() {
+  XmlRpc::XmlRpcValue args, result, payload;
+  args[0] = ros::this_node::getName();
+  std::vector<std::string> others;
+  if (!ros::master::execute("getSystemState", args, result, payload, true)) return others;
+  XmlRpc::XmlRpcValue& publishers = payload[0];
+  for (int i = 0; i < publishers.size(); ++i) {
+    if (static_cast<std::string>(publishers[i][0]) != "/clock") continue;
+    for (int j = 0; j < publishers[i][1].size(); ++j) {
+      const std::string node = publishers[i][1][j];
+      if (node != ros::this_node::getName()) others.push_back(node);
+    }
+  }
+  return others;
+}
+}  // namespace
 
 // diagnostics_ is named after the private namespace: inside a nodelet manager
 // ros::this_node would name the manager.
@@ -49,21 +99,51 @@ SimNode::SimNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh)
   }
   split_ = split == "test" ? cemrl::TaskSplit::Test : cemrl::TaskSplit::Train;
   env_->setTaskSplit(split_);
-  publish_clock_ = pnh_.param("publish_clock", nh_.param("/use_sim_time", false));
+  // Stamps: simulated time under /use_sim_time (or when this sim publishes /clock),
+  // else simulated time laid onto the wall clock from the node's start.
+  const bool use_sim_time = nh_.param("/use_sim_time", false);
+  publish_clock_ = pnh_.param("publish_clock", use_sim_time);
+  sim_time_stamps_ = use_sim_time || publish_clock_;
   status_period_ = pnh_.param("status_period", 1.0);
   state_decimation_ = pnh_.param("state_decimation", 1);
   if (state_decimation_ < 1) {
     throw std::invalid_argument("~state_decimation must be >= 1 (1: joint_states and tf every step)");
   }
   world_frame_ = pnh_.param<std::string>("world_frame", "world");
-  base_frame_ = pnh_.param<std::string>("base_frame", "base_link");
+  frame_prefix_ = framePrefixParam(pnh_);
+  base_frame_ = frame_prefix_ + pnh_.param<std::string>("base_frame", "base_link");
+  if (world_frame_.empty() || world_frame_[0] == '/' || base_frame_.empty() || base_frame_[0] == '/') {
+    throw std::invalid_argument("~world_frame and ~base_frame must be non-empty tf2 frame ids, "
+                                "without a leading '/' (got '" + world_frame_ + "', '" +
+                                base_frame_ + "')");
+  }
+  if (world_frame_ == base_frame_) {
+    throw std::invalid_argument("~world_frame and the (prefixed) ~base_frame are both '" +
+                                world_frame_ + "'");
+  }
   if (!(rate_ > 0) || !(action_timeout_ > 0) || !(action_hold_ > 0)) {
     throw std::invalid_argument("~rate, ~action_timeout and ~action_hold must be > 0");
   }
-  // With ~publish_clock (default /use_sim_time) the stamps are the simulated time
+  // Under /use_sim_time (or with ~publish_clock) the stamps are the simulated time
   // itself; otherwise simulated time is laid onto the wall clock from the node's start,
   // so tf and rosbag see plausible, still monotonic stamps.
-  time_origin_ = publish_clock_ ? ros::Time(0) : ros::Time(ros::WallTime::now().toSec());
+  time_origin_ = sim_time_stamps_ ? ros::Time(0) : ros::Time(ros::WallTime::now().toSec());
+  if (publish_clock_) {
+    // One /clock per ROS graph: a second publisher makes every node's ros::Time jump
+    // between two simulations' times. The first sim keeps it; this one stamps with its
+    // own simulated time and publishes none.
+    const std::vector<std::string> others = otherClockPublishers();
+    if (!others.empty()) {
+      publish_clock_ = false;
+      std::string names;
+      for (const std::string& n : others) names += (names.empty() ? "" : ", ") + n;
+      ROS_WARN_NAMED(kLog,
+                     "sim: /clock is already published by %s: not publishing it from "
+                     "here (set publish_clock:=false on every robot but one); stamps are this "
+                     "sim's own simulated time",
+                     names.c_str());
+    }
+  }
 
   ros::NodeHandle qnh(nh_), qpnh(pnh_);
   qnh.setCallbackQueue(&queue_);
@@ -81,7 +161,7 @@ SimNode::SimNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh)
   // Off by default: a running robot must not offer a service that breaks its physics.
   if (pnh_.param("fault_injection", false)) {
     inject_srv_ = qpnh.advertiseService("inject_divergence", &SimNode::onInjectDivergence, this);
-    ROS_WARN("sim: fault injection enabled (~inject_divergence); for tests only");
+    ROS_WARN_NAMED(kLog, "sim: fault injection enabled (~inject_divergence); for tests only");
   }
 
   diagnostics_.setHardwareID("cemrl_sim/" + env_->config().robot);
@@ -92,10 +172,10 @@ SimNode::SimNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh)
   for (const cemrl::TaskFamily f : env_->config().tasks.baseTasks()) {
     families += (families.empty() ? "" : "+") + cemrl::toString(f);
   }
-  ROS_INFO("sim: %s, %s mode, tasks %s, trigger %s, %d steps/episode, dt %.3f s",
-           env_->config().robot.c_str(), mode.c_str(), families.c_str(),
-           cemrl::toString(env_->config().trigger.mode).c_str(),
-           env_->config().episode_length, env_->dt());
+  ROS_INFO_NAMED(kLog, "sim: %s, %s mode, tasks %s, trigger %s, %d steps/episode, dt %.3f s",
+                 env_->config().robot.c_str(), mode.c_str(), families.c_str(),
+                 cemrl::toString(env_->config().trigger.mode).c_str(),
+                 env_->config().episode_length, env_->dt());
 }
 
 void SimNode::run(const NodeLoop& loop) {
@@ -125,6 +205,8 @@ void SimNode::startEpisode(const std::optional<cemrl::Task>& task) {
   const cemrl::Transition& t = env_->reset(seed_ + episodes_, task);
   ++episodes_;
   episode_return_ = 0.0;
+  ROS_DEBUG_NAMED(kLog, "sim: episode %lu starts: %s%s", static_cast<unsigned long>(episodes_),
+                  env_->currentTask().describe().c_str(), task ? " (commanded)" : "");
   publish(t);
 }
 
@@ -141,13 +223,13 @@ void SimNode::stepOnce(const Eigen::VectorXd& action) {
   logStatus(t);
   if (t.diverged) {
     ++diverged_;
-    ROS_WARN("sim: physics diverged in episode %lu at step %d; starting a new episode",
-             static_cast<unsigned long>(t.episode), t.step);
+    ROS_WARN_NAMED(kLog, "sim: physics diverged in episode %lu at step %d; starting a new episode",
+                   static_cast<unsigned long>(t.episode), t.step);
   }
   if (env_->episodeOver()) {
     final_stamp_ = awaited_stamp_;
-    ROS_INFO("sim: episode %lu ended after %d steps, return %.1f",
-             static_cast<unsigned long>(t.episode), t.step, episode_return_);
+    ROS_INFO_NAMED(kLog, "sim: episode %lu ended after %d steps, return %.1f",
+                   static_cast<unsigned long>(t.episode), t.step, episode_return_);
     startEpisode(std::nullopt);
   }
 }
@@ -174,6 +256,7 @@ void SimNode::publish(const cemrl::Transition& t) {
   const mjData* d = env_->sim().data();
   sensor_msgs::JointState js;
   js.header.stamp = stamp;
+  js.header.frame_id = base_frame_;  // which robot: the joint names are the URDF's, unprefixed
   const auto& joints = env_->robot().actuatedJoints();
   for (int i = 0; i < static_cast<int>(joints.size()); ++i) {
     const int id = env_->sim().jointId(joints[i]);
@@ -225,8 +308,9 @@ void SimNode::runLockstep() {
     if (pending_reset_ || paused_ || !loop_.running()) continue;
     if (!awaited_answered_) {
       ++timeouts_;
-      ROS_WARN_THROTTLE(5.0, "sim: no action for step %u within %.2f s: applying zeros (%lu so far)",
-                        msg_.step, action_timeout_, static_cast<unsigned long>(timeouts_));
+      ROS_WARN_THROTTLE_NAMED(
+          5.0, kLog, "sim: no action for step %u within %.2f s: applying zeros (%lu so far)",
+          msg_.step, action_timeout_, static_cast<unsigned long>(timeouts_));
       action_.setZero();
     }
     stepOnce(action_);
@@ -262,10 +346,12 @@ void SimNode::logStatus(const cemrl::Transition& t) {
   const bool velocity = t.task.family == cemrl::TaskFamily::GoalVelocity;
   std::string task = t.task.name();  // "goal velocity", "rollover", "stand up", ...
   std::replace(task.begin(), task.end(), '_', ' ');
-  ROS_INFO("episode %lu step %4d | %s %+.2f%s | velocity %+.2f m/s | reward %+.3f | return %.1f",
-           static_cast<unsigned long>(t.episode), t.step, task.c_str(),
-           t.task.params.empty() ? 0.0 : t.task.params[0], velocity ? " m/s" : "",
-           t.forward_velocity, t.reward, episode_return_);
+  ROS_INFO_NAMED(
+      kStatusLog,
+      "episode %lu step %4d | %s %+.2f%s | velocity %+.2f m/s | reward %+.3f | return %.1f",
+      static_cast<unsigned long>(t.episode), t.step, task.c_str(),
+      t.task.params.empty() ? 0.0 : t.task.params[0], velocity ? " m/s" : "", t.forward_velocity,
+      t.reward, episode_return_);
 }
 
 void SimNode::onAction(const Action::ConstPtr& msg) {
@@ -273,8 +359,8 @@ void SimNode::onAction(const Action::ConstPtr& msg) {
   std::string reason;
   if (!actionFromMsg(*msg, env_->actionDim(), action, reason)) {
     if (invalid_.reject(reason, ros::WallTime::now().toSec())) {
-      ROS_WARN("sim: rejected action (%s); %lu rejected so far", reason.c_str(),
-               static_cast<unsigned long>(invalid_.total()));
+      ROS_WARN_NAMED(kLog, "sim: rejected action (%s); %lu rejected so far", reason.c_str(),
+                     static_cast<unsigned long>(invalid_.total()));
     }
     return;
   }
@@ -284,6 +370,9 @@ void SimNode::onAction(const Action::ConstPtr& msg) {
     if (msg->header.stamp == final_stamp_) return;
     if (msg->header.stamp != awaited_stamp_ || awaited_answered_) {
       ++late_;
+      ROS_DEBUG_NAMED(kLog, "sim: late or duplicate action for stamp %.3f (awaiting %.3f%s)",
+                      msg->header.stamp.toSec(), awaited_stamp_.toSec(),
+                      awaited_answered_ ? ", answered" : "");
       return;
     }
     awaited_answered_ = true;
@@ -311,12 +400,12 @@ bool SimNode::onReset(ResetEpisode::Request& req, ResetEpisode::Response& res) {
                   (task ? task->describe() : std::string("a drawn task"));
     if (!warning.empty()) {
       res.message += "; " + warning;
-      ROS_WARN("sim: %s", res.message.c_str());
+      ROS_WARN_NAMED(kLog, "sim: %s", res.message.c_str());
     }
   } catch (const std::exception& e) {
     res.success = false;
     res.message = e.what();
-    ROS_WARN("sim: reset_episode refused: %s", e.what());
+    ROS_WARN_NAMED(kLog, "sim: reset_episode refused: %s", e.what());
   }
   return true;
 }
@@ -329,21 +418,22 @@ bool SimNode::onSetTask(SetTask::Request& req, SetTask::Response& res) {
     res.success = true;
     res.message = "task " + commanded.task.describe() + " applies from the next step";
     if (commanded.warning.empty()) {
-      ROS_INFO("sim: %s", res.message.c_str());
+      ROS_INFO_NAMED(kLog, "sim: %s", res.message.c_str());
     } else {
       res.message += "; " + commanded.warning;
-      ROS_WARN("sim: %s", res.message.c_str());
+      ROS_WARN_NAMED(kLog, "sim: %s", res.message.c_str());
     }
   } catch (const std::exception& e) {
     res.success = false;
     res.message = e.what();
-    ROS_WARN("sim: set_task refused: %s", e.what());
+    ROS_WARN_NAMED(kLog, "sim: set_task refused: %s", e.what());
   }
   return true;
 }
 
 bool SimNode::onPause(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
   paused_ = req.data;
+  ROS_DEBUG_NAMED(kLog, "sim: %s", paused_ ? "paused" : "resumed");
   res.success = true;
   res.message = paused_ ? "paused" : "running";
   return true;
@@ -377,6 +467,9 @@ void SimNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
     stat.summaryf(diagnostic_msgs::DiagnosticStatus::OK, "stepping at %.1f Hz", rate);
   }
   stat.add("mode", mode_ == Mode::Lockstep ? "lockstep" : "realtime");
+  stat.add("stamps", sim_time_stamps_ ? "simulated time" : "wall clock at start + simulated time");
+  stat.add("publishes /clock", publish_clock_ ? "yes" : "no");
+  stat.add("tf", world_frame_ + " -> " + base_frame_);
   stat.add("step rate (Hz)", rate);
   stat.add("real-time factor", rtf);
   stat.add("steps", steps_);
