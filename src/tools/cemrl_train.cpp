@@ -9,6 +9,7 @@
 
 #include "guarded_main.h"
 
+#include "cemrl/nn/gemm_bf16.h"
 #include "cemrl/train/cemrl_trainer.h"
 #include "cemrl/train/config_lookup.h"
 
@@ -59,6 +60,12 @@ int run(int argc, char** argv) {
     trainer.resume();
     std::printf("resumed %s at epoch %d, %lu env steps\n", out_dir.c_str(), trainer.epoch(),
                 static_cast<unsigned long>(trainer.model().env_steps));
+  }
+  if (config.train.precision == cemrl::nn::Precision::Bf16) {
+    // Which kernel runs says whether the speed is the instruction's or the emulation's
+    // (the bits are the same either way).
+    std::printf("train.precision bf16: ELBO steps and SAC updates with bf16 operands, fp32 "
+                "accumulation, kernel %s\n", cemrl::nn::bf16KernelName());
   }
   const int start_epoch = trainer.epoch();
   double spent = 0;

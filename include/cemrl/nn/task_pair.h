@@ -7,6 +7,8 @@
 #include <type_traits>
 #include <utility>
 
+#include "cemrl/nn/gemm_bf16.h"
+
 namespace cemrl::nn {
 
 // Runs two independent pieces of work at once: the second on one persistent worker
@@ -20,6 +22,10 @@ namespace cemrl::nn {
 // run() neither allocates nor copies the callables. An exception in either piece is
 // rethrown by run() after both have finished (the worker's first).
 // A copy has the same thread count and a worker of its own (a worker is never shared).
+// The worker runs second() under the caller's gemmPrecision() (read at each run()): the
+// flag is per thread and the worker's own would stay at its Fp32 default, so without it
+// a bf16 update would do half its products (one critic, one column half) in fp32, and
+// the result would depend on the thread count.
 class TaskPair {
  public:
   explicit TaskPair(int threads = 1);
@@ -38,7 +44,7 @@ class TaskPair {
   void run(First&& first, Second&& second) {
     using S = std::remove_reference_t<Second>;
     const bool parallel = worker_.joinable();
-    if (parallel) post(&second, [](void* f) { (*static_cast<S*>(f))(); });
+    if (parallel) post(&second, [](void* f) { (*static_cast<S*>(f))(); }, gemmPrecision());
     std::exception_ptr mine, theirs;
     try {
       first();
@@ -60,7 +66,7 @@ class TaskPair {
 
  private:
   void stopWorker();
-  void post(void* work, void (*call)(void*));
+  void post(void* work, void (*call)(void*), Precision precision);
   std::exception_ptr wait();
   void loop();
 
@@ -68,6 +74,7 @@ class TaskPair {
   std::condition_variable wake_, done_;
   void* work_ = nullptr;
   void (*call_)(void*) = nullptr;
+  Precision precision_ = Precision::Fp32;  // the posting caller's, for the worker
   bool pending_ = false, stop_ = false;
   std::exception_ptr error_;
   std::thread worker_;  // last: started after the state above exists

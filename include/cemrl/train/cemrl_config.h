@@ -9,6 +9,7 @@
 #include "cemrl/model/decoder.h"
 #include "cemrl/model/gmm_encoder.h"
 #include "cemrl/model/sac.h"
+#include "cemrl/nn/gemm_bf16.h"
 #include "cemrl/train/step_schedule.h"
 #include "cemrl/train/latent_ablation.h"
 #include "cemrl/train/reconstruction_trainer.h"
@@ -48,6 +49,11 @@ struct TrainLoopConfig {
   // the one step where the task changed); false ("next") the stored z of the next
   // transition, what the policy acts on there.
   bool same_next_z = true;
+  // Arithmetic of the ELBO steps' and SAC updates' matrix products (train.precision):
+  // fp32, or bf16 operands with fp32 accumulation (nn/gemm_bf16.h; the AVX512-BF16
+  // kernel where the CPU has it, the same bits emulated elsewhere). Collection,
+  // relabelling, evaluation and the nodes stay fp32 whatever this says.
+  nn::Precision precision = nn::Precision::Fp32;
 };
 
 // Evaluation: deterministic policy, zero context at start, online z every tick.

@@ -29,11 +29,12 @@ void TaskPair::stopWorker() {
   stop_ = false;
 }
 
-void TaskPair::post(void* work, void (*call)(void*)) {
+void TaskPair::post(void* work, void (*call)(void*), Precision precision) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     work_ = work;
     call_ = call;
+    precision_ = precision;
     error_ = nullptr;
     pending_ = true;
   }
@@ -51,6 +52,8 @@ void TaskPair::loop() {
   for (;;) {
     wake_.wait(lock, [this] { return pending_ || stop_; });
     if (stop_) return;
+    // Set on every piece (not once): the caller's precision may change between runs.
+    setGemmPrecision(precision_);
     lock.unlock();
     std::exception_ptr error;
     try {

@@ -1,6 +1,7 @@
 #include "cemrl/train/cemrl_config.h"
 
 #include <cmath>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -193,6 +194,12 @@ CemrlConfig CemrlConfig::fromYaml(const YAML::Node& root) {
   require(next_z == "next" || next_z == "same",
           "train.next_z must be next or same, got '" + next_z + "'");
   t.same_next_z = next_z == "same";
+  {
+    const std::string name = tr.get("precision", std::string(nn::precisionName(t.precision)));
+    const std::optional<nn::Precision> precision = nn::precisionFromName(name);
+    require(precision.has_value(), "train.precision must be fp32 or bf16, got '" + name + "'");
+    t.precision = *precision;
+  }
   for (const char* key : {"n_step", "reward_centering", "deterministic_collect_episodes",
                           "deterministic_collect_until_steps"}) {
     refuseRemoved(tr, "train", key);

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "cemrl/nn/gemm_bf16.h"
 #include "cemrl/train/cemrl_collector.h"
 #include "cemrl/train/evaluator.h"
 #include "cemrl/train/few_shot_evaluator.h"
@@ -116,6 +117,10 @@ void CemrlTrainer::learn(EpochLog& log) {
   if (pearl()) pearl_context_.index(*buffer_, episode_task_);
   double t = now();
   if (config_.reconstruction.max_steps > 0) {
+    // train.precision covers the updates only (ELBO steps here, SAC below): the relabelling,
+    // collection and evaluation that give the policy its z and its figures stay fp32.
+    // TaskPair carries the flag to its worker.
+    nn::ScopedGemmPrecision precision(config_.train.precision);
     log.reconstruction = reconstruction_->train(*buffer_, model_->normalizer(), rng_);
   }
   log.seconds.reconstruction = now() - t;
@@ -134,6 +139,7 @@ void CemrlTrainer::learn(EpochLog& log) {
 
 SacLosses CemrlTrainer::trainSac(int steps) {
   applySacSchedules(config_, model_->env_steps, model_->sac());
+  nn::ScopedGemmPrecision precision(config_.train.precision);  // see learn()
   SacLosses last;
   for (int i = 0; i < steps; ++i) {
     buffer_->sample(config_.train.sac_batch_size, rng_, slots_);

@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "cemrl/io/checkpoint.h"
+#include "cemrl/nn/gemm_bf16.h"
 #include "cemrl/train/cemrl_trainer.h"
 #include "tiny_config.h"
 
@@ -318,6 +319,78 @@ TEST(CemrlTrainer, ResumeContinuesExactlyWhereItStopped) {
   EXPECT_EQ(resumed.epoch(), 2);
   EXPECT_EQ(resumed.model().env_steps, straight.model().env_steps);
   EXPECT_EQ(allWeights(resumed.model()), allWeights(straight.model()));
+}
+
+TEST(CemrlConfig, PrecisionIsFp32OrBf16) {
+  EXPECT_EQ(CemrlConfig::fromText("").train.precision, nn::Precision::Fp32);
+  EXPECT_EQ(CemrlConfig::fromText("train: {precision: fp32}\n").train.precision,
+            nn::Precision::Fp32);
+  EXPECT_EQ(CemrlConfig::fromText("train: {precision: bf16}\n").train.precision,
+            nn::Precision::Bf16);
+  for (const char* bad : {"fp16", "BF16", "bfloat16", "''", "1"}) {
+    try {
+      CemrlConfig::fromText(std::string("train: {precision: ") + bad + "}\n");
+      ADD_FAILURE() << "accepted precision " << bad;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("train.precision must be fp32 or bf16"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+}
+
+// train.precision bf16: the ELBO steps and SAC updates round their products' operands to
+// bf16. The run is as deterministic as an fp32 one, with 1 or 2 update threads (TaskPair
+// hands its worker the caller's precision: otherwise one critic and one half of the
+// encoder's columns would stay fp32 with 2 threads), and it learns other weights than fp32.
+TEST(CemrlTrainer, Bf16RunsAreDeterministicAndDifferFromFp32) {
+  // Reconstruction batches of 160 windows x T 4: past the encoder's split threshold.
+  std::string text = tinyConfigWith("train", "precision: bf16");
+  const std::string small_batch = "batch_size: 32, max_steps";
+  text.replace(text.find(small_batch), small_batch.size(), "batch_size: 160, max_steps");
+  CemrlConfig bf16 = CemrlConfig::fromText(text);
+  ASSERT_EQ(bf16.train.precision, nn::Precision::Bf16);
+  CemrlConfig fp32 = bf16;
+  fp32.train.precision = nn::Precision::Fp32;
+  CemrlTrainer a(bf16, freshDir("bf16_a"));
+  CemrlTrainer b(bf16, freshDir("bf16_b"));
+  a.run();
+  b.run();
+  // The scopes end with the updates: this thread is back at the default.
+  EXPECT_EQ(nn::gemmPrecision(), nn::Precision::Fp32);
+  EXPECT_EQ(allWeights(a.model()), allWeights(b.model()));
+  bf16.setThreads(2);
+  CemrlTrainer two(bf16, freshDir("bf16_two"));
+  two.run();
+  EXPECT_EQ(allWeights(two.model()), allWeights(a.model()));
+  CemrlTrainer f(fp32, freshDir("bf16_fp32"));
+  f.run();
+  EXPECT_EQ(f.model().env_steps, a.model().env_steps);
+  EXPECT_NE(allWeights(f.model()), allWeights(a.model()));
+}
+
+TEST(CemrlTrainer, Bf16ResumeContinuesExactlyWhereItStopped) {
+  CemrlConfig config = CemrlConfig::fromText(tinyConfigWith("train", "precision: bf16"));
+  ASSERT_EQ(config.train.precision, nn::Precision::Bf16);
+  CemrlTrainer straight(config, freshDir("bf16_straight"));
+  straight.run();
+
+  const std::string dir = freshDir("bf16_resumed");
+  {
+    CemrlTrainer part(config, dir);
+    part.runEpoch();
+    part.saveCheckpoint();
+  }
+  CemrlTrainer resumed(config, dir);
+  resumed.resume();
+  EXPECT_EQ(resumed.epoch(), 1);
+  resumed.run();
+  EXPECT_EQ(resumed.epoch(), 2);
+  EXPECT_EQ(resumed.model().env_steps, straight.model().env_steps);
+  EXPECT_EQ(allWeights(resumed.model()), allWeights(straight.model()));
+  // The precision is part of the config the checkpoint stores: an fp32 config does not
+  // continue a bf16 run.
+  EXPECT_THROW(CemrlTrainer(CemrlConfig::fromText(kTinyConfig), dir).resume(), std::runtime_error);
 }
 
 TEST(CemrlTrainer, ResumeRefusesOtherConfigsAndMissingFiles) {
