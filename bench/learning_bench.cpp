@@ -11,7 +11,15 @@
 //   RESULT <key> latency <p50 us> <p99 us> 0 0
 // (CPU time is less sensitive than wall time to other work on a shared machine.)
 //
+// --precision bf16: the training steps run with nn::ScopedGemmPrecision(Bf16) (bf16
+// operands, fp32 accumulation: what train.precision bf16 trains with) and their keys get
+// the suffix _bf16; the per-tick latencies are not run (inference stays fp32 in every
+// node). It also prints the bf16 kernel (SETTING bf16_kernel) and, where the CPU has
+// AVX512-BF16, one core's vdpbf16ps peak measured as gemm_bf16_bench does (SETTING
+// bf16_peak_gflops_per_core). Default fp32: the output of before, unchanged.
+//
 // Usage: learning_bench [--rounds N] [--calls N] [--quick] [--only key,key,...]
+//                       [--precision fp32|bf16]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -29,11 +37,12 @@
 #include "cemrl/model/sac.h"
 #include "cemrl/model/task_inference.h"
 #include "cemrl/nn/adam.h"
+#include "cemrl/nn/gemm_bf16.h"
 #include "cemrl/nn/param.h"
 #include "cemrl/nn/random.h"
 #include "cemrl/nn/sgemm_blocked.h"
 
-#if defined(__AVX2__) || defined(__AVX512F__)
+#if defined(__AVX2__) || defined(__AVX512F__) || (defined(__GNUC__) && defined(__x86_64__))
 #include <immintrin.h>
 #endif
 
@@ -53,7 +62,8 @@ struct Options {
   int rounds = 7;     // timed rounds per training step; the median is reported
   int calls = 20000;  // timed calls per latency measurement
   double step_scale = 1.0;
-  std::string only;  // comma-separated keys to run; empty: all
+  std::string only;  // comma-separated keys to run (without _bf16); empty: all
+  cemrl::nn::Precision precision = cemrl::nn::Precision::Fp32;
 
   bool wanted(const std::string& key) const {
     return only.empty() || ("," + only + ",").find("," + key + ",") != std::string::npos;
@@ -98,6 +108,39 @@ __attribute__((noinline)) double measuredPeakGflops() {
   return static_cast<double>(iterations) * kAcc * kLanes * 2.0 / seconds * 1e-9;
 #endif
 }
+
+#if defined(__GNUC__) && defined(__x86_64__)
+// One core's bf16 dot-product peak, by gemm_bf16_bench's method (so that the two benches'
+// shares of peak agree): a register-only loop of 24 independent vdpbf16ps, the best of
+// 300 short trials (a few ms each: on a shared machine a long run is preempted and reads
+// low). Only called where haveBf16Hardware(); built for the instruction by attribute, so
+// the rest of the bench needs no -m flag.
+__attribute__((noinline, target("avx512bf16,avx512f,avx512bw,avx512vl"))) double
+measuredBf16PeakGflops() {
+  constexpr int kTrials = 300;
+  constexpr long kIterations = 100000;
+  __m512 acc[24];
+  for (int i = 0; i < 24; ++i) acc[i] = _mm512_set1_ps(0.001f * i);
+  const __m512bh a = _mm512_cvtne2ps_pbh(_mm512_set1_ps(0.5f), _mm512_set1_ps(0.25f));
+  const __m512bh b = _mm512_cvtne2ps_pbh(_mm512_set1_ps(1e-4f), _mm512_set1_ps(2e-4f));
+  double best = 0.0;
+  for (int t = 0; t < kTrials; ++t) {
+    const auto start = Clock::now();
+    for (long it = 0; it < kIterations; ++it) {
+#pragma GCC unroll 24
+      for (int i = 0; i < 24; ++i) acc[i] = _mm512_dpbf16_ps(acc[i], a, b);
+    }
+    const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+    // 16 lanes x 2 multiply-adds x 2 FLOP per instruction.
+    best = std::max(best, kIterations * 24.0 * 16 * 2 * 2 / seconds * 1e-9);
+  }
+  float sink = 0.0f;
+  for (int i = 0; i < 24; ++i) sink += _mm512_cvtss_f32(acc[i]);
+  if (sink == -1.0f) std::printf(" ");
+  return best;
+}
+#define CEMRL_HAVE_BF16_PEAK 1
+#endif
 
 double msSince(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
@@ -196,7 +239,13 @@ double elboFlops(const char* title, long enc_width, long dec_width, long batch, 
 
 // ------------------------------------------------------------------ timing helpers
 template <typename Step>
-void timeStep(const char* key, const Options& opt, int steps_per_round, double flops, Step step) {
+void timeStep(const char* base_key, const Options& opt, int steps_per_round, double flops,
+              Step step) {
+  // The whole step, warm-up included, at the asked precision (TaskPair's worker follows).
+  cemrl::nn::ScopedGemmPrecision precision(opt.precision);
+  const std::string key_text =
+      std::string(base_key) + (opt.precision == cemrl::nn::Precision::Bf16 ? "_bf16" : "");
+  const char* key = key_text.c_str();
   steps_per_round = std::max(1, static_cast<int>(steps_per_round * opt.step_scale));
   for (int i = 0; i < std::max(3, steps_per_round / 2); ++i) step();  // warm-up
   std::vector<double> per_step, cpu_per_step;
@@ -398,12 +447,22 @@ int main(int argc, char** argv) {
       opt.calls = std::max(100, intArgument("--calls", argv[++i]));
     } else if (arg == "--only" && i + 1 < argc) {
       opt.only = argv[++i];
+    } else if (arg == "--precision" && i + 1 < argc) {
+      const auto precision = cemrl::nn::precisionFromName(argv[++i]);
+      if (!precision) {
+        std::fprintf(stderr, "learning_bench: --precision must be fp32 or bf16, got '%s'\n",
+                     argv[i]);
+        return 2;
+      }
+      opt.precision = *precision;
     } else if (arg == "--quick") {
       opt.rounds = 3;
       opt.calls = 2000;
       opt.step_scale = 0.25;
     } else {
-      std::fprintf(stderr, "usage: %s [--rounds N] [--calls N] [--quick] [--only key,...]\n",
+      std::fprintf(stderr,
+                   "usage: %s [--rounds N] [--calls N] [--quick] [--only key,...] "
+                   "[--precision fp32|bf16]\n",
                    argv[0]);
       return 2;
     }
@@ -421,6 +480,11 @@ int main(int argc, char** argv) {
 #else
   const char* openmp = "no OpenMP";
 #endif
+  const bool bf16 = opt.precision == cemrl::nn::Precision::Bf16;
+  std::printf("ours: training steps' products %s\n",
+              bf16 ? "with bf16 operands, fp32 accumulation (keys *_bf16)" : "in fp32");
+  std::printf("SETTING precision %s\n", cemrl::nn::precisionName(opt.precision));
+  std::printf("SETTING bf16_kernel %s\n", cemrl::nn::bf16KernelName());
   std::printf(
       "ours: float32, 1 thread (nn::gemm is single-threaded; Eigen::nbThreads() = %d, %s), "
       "Eigen SIMD %s\n",
@@ -433,6 +497,15 @@ int main(int argc, char** argv) {
   const double peak = measuredPeakGflops();
   std::printf("measured FMA peak of one core (float, %s): %.1f GFLOP/s\n", simd, peak);
   std::printf("SETTING peak_gflops_per_core %.1f\n", peak);
+#if defined(CEMRL_HAVE_BF16_PEAK)
+  if (bf16 && cemrl::nn::haveBf16Hardware()) {
+    const double bf16_peak = measuredBf16PeakGflops();
+    std::printf("measured vdpbf16ps peak of one core (best of 300 short register loops, "
+                "gemm_bf16_bench's method): %.1f GFLOP/s\n",
+                bf16_peak);
+    std::printf("SETTING bf16_peak_gflops_per_core %.1f\n", bf16_peak);
+  }
+#endif
   std::fflush(stdout);
 
   if (opt.wanted("sac_update")) benchSac(opt, "sac_update", 1);
@@ -444,6 +517,8 @@ int main(int argc, char** argv) {
   // two MLPs side by side.
   if (opt.wanted("elbo_200_2t")) benchElbo(opt, "elbo_200_2t", 200, 200, 20, 2);
   if (opt.wanted("elbo_470_2t")) benchElbo(opt, "elbo_470_2t", 470, 270, 8, 2);
+  // Inference stays fp32 (nodes, collection, evaluation): no bf16 latencies to measure.
+  if (bf16) return 0;
   if (opt.wanted("belief_t10")) benchBelief(opt, "belief_t10", 10, false);
   if (opt.wanted("belief_t32")) benchBelief(opt, "belief_t32", 32, false);
   if (opt.wanted("belief_t32_whole")) benchBelief(opt, "belief_t32_whole", 32, true);

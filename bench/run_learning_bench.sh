@@ -17,8 +17,15 @@
 # OMP_WAIT_POLICY=PASSIVE. Only for the PyTorch command, OPENBLAS_CORETYPE and
 # OPENBLAS_L2_SIZE are unset (OpenBLAS then picks its AVX-512 kernels) and glibc malloc
 # gets MALLOC_MMAP_THRESHOLD_=33554432 MALLOC_TRIM_THRESHOLD_=4294967296 (docs trap 6).
-# Ours and PyTorch run 1 time their training steps twice (two passes, alternating sides);
-# each side keeps its lower pass median. About 3 minutes on the 2-core build machine.
+# Ours runs its training steps at both precisions: fp32 and bf16 (learning_bench
+# --precision bf16: bf16 operands, fp32 accumulation, what train.precision bf16 trains
+# with; keys *_bf16; the per-tick latencies are fp32 only, as the nodes run). Ours fp32,
+# ours bf16 and PyTorch run 1 run their training steps twice, interleaved: pass 1 in that
+# order, pass 2 in the reverse one, so that drift of the other load on a shared machine
+# hits all three alike; each keeps its lower pass median. The bf16 rows' share of peak is
+# against one core's vdpbf16ps peak, measured as gemm_bf16_bench measures it (where the
+# CPU has AVX512-BF16; elsewhere the emulation runs and no bf16 peak is given).
+# About 4 minutes on the 2-core build machine.
 set -euo pipefail
 export PATH=/usr/bin:$PATH
 
@@ -56,13 +63,20 @@ torch_env=(env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE
 start=$SECONDS
 
 steps=sac_update,sac_update_2t,elbo_200,elbo_200_2t,elbo_470,elbo_470_2t
-echo "== machine: $(nproc) cores, load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
-echo "== Two passes; a training step's result on each side is the lower of its two pass"
-echo "   medians (the same rule for both sides), so that a burst of other load on this"
-echo "   shared machine during one side's pass weighs less. Latencies: pass 1 only."
+cpu=$(grep -m1 '^model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ *//')
+bf16_flag=$(grep -qw avx512_bf16 /proc/cpuinfo && echo "with avx512_bf16" || echo "without avx512_bf16")
+echo "== machine: $cpu ($bf16_flag), $(nproc) cores, load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
+echo "== Two passes (ours fp32, ours bf16, PyTorch; then the reverse order); a training"
+echo "   step's result on each side is the lower of its two pass medians (the same rule for"
+echo "   every side), so that a burst of other load on this shared machine during one side's"
+echo "   pass weighs less. Latencies: pass 1 only, fp32."
 echo
 echo "== pass 1, ours: $bin (1 thread; *_2t: 2 threads)"
 "$bin" "${quick[@]}" | tee "$logs/ours.log"
+
+echo
+echo "== pass 1, ours bf16: $bin --precision bf16 (training steps only)"
+"$bin" "${quick[@]}" --precision bf16 --only "$steps" | tee "$logs/ours_bf16.log"
 
 echo
 echo "== pass 1, PyTorch run 1: torch.set_num_threads(1), OPENBLAS_NUM_THREADS=1,"
@@ -73,14 +87,18 @@ echo "    MALLOC_MMAP_THRESHOLD_=33554432 MALLOC_TRIM_THRESHOLD_=4294967296)"
   "$python" "$here/pytorch_baseline.py" --threads 1 "${quick[@]}" | tee "$logs/torch_1.log"
 
 echo
-echo "== pass 2, ours: training steps"
-"$bin" "${quick[@]}" --only "$steps" | tee "$logs/ours_pass2.log"
-
-echo
 echo "== pass 2, PyTorch run 1 again: training steps"
 "${torch_env[@]}" OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 \
   "$python" "$here/pytorch_baseline.py" --threads 1 "${quick[@]}" --only "$steps" |
   tee "$logs/torch_1_pass2.log"
+
+echo
+echo "== pass 2, ours bf16: training steps"
+"$bin" "${quick[@]}" --precision bf16 --only "$steps" | tee "$logs/ours_bf16_pass2.log"
+
+echo
+echo "== pass 2, ours fp32: training steps"
+"$bin" "${quick[@]}" --only "$steps" | tee "$logs/ours_pass2.log"
 
 echo
 echo "== PyTorch run 2: torch.set_num_threads(1), OpenBLAS with its own 2-thread pool"
@@ -102,10 +120,11 @@ echo
 import sys
 
 logs = sys.argv[1]
-RUNS = [("ours", "ours.log"), ("ours", "ours_pass2.log"), ("t1", "torch_1.log"),
+RUNS = [("ours", "ours.log"), ("ours", "ours_pass2.log"), ("bf16", "ours_bf16.log"),
+        ("bf16", "ours_bf16_pass2.log"), ("t1", "torch_1.log"),
         ("t1", "torch_1_pass2.log"), ("t1b", "torch_1b.log"), ("t2", "torch_2.log")]
 LABELS = {"t1": "1 thr", "t1b": "1 thr+BLAS2", "t2": "2 thr"}
-results, simd, peak = {}, "AVX-512", 0.0
+results, simd, peak, bf16_peak, bf16_kernel = {}, "AVX-512", 0.0, 0.0, "?"
 for run, name in RUNS:
     results.setdefault(run, {})
     with open(f"{logs}/{name}") as f:
@@ -115,6 +134,10 @@ for run, name in RUNS:
                 simd = parts[2]
             if parts[:2] == ["SETTING", "peak_gflops_per_core"]:
                 peak = float(parts[2])
+            if parts[:2] == ["SETTING", "bf16_peak_gflops_per_core"]:
+                bf16_peak = float(parts[2])
+            if parts[:2] == ["SETTING", "bf16_kernel"]:
+                bf16_kernel = parts[2]
             if parts and parts[0] == "RESULT":
                 key, values = parts[1], [float(x) for x in parts[3:]]
                 old = results[run].get(key)
@@ -145,18 +168,24 @@ def best_torch(key, index):
 header = ("computation", "ours", "PyTorch same thr", "ratio", "PyTorch best (run)", "ratio",
           "GFLOP/s ours", "% of peak")
 rows = []
+# Each training step: ours bf16, then ours fp32, against the same PyTorch figures.
 for key, label, tkey, same in STEPS:
-    if key not in results["ours"] or tkey not in results[same]:
+    if tkey not in results[same]:
         continue
-    ours = results["ours"][key][1]
-    torch_same = results[same][tkey][1]
-    best, run = best_torch(tkey, 0)
-    gflops = ours[3] / (ours[0] * 1e6)
-    cores = 2 if same == "t2" else 1
-    rows.append((label + " [ms]", f"{ours[0]:.2f}", f"{torch_same[0]:.2f} ({LABELS[same]})",
-                 f"{torch_same[0] / ours[0]:.2f}",
-                 f"{best:.2f} ({LABELS[run]})", f"{best / ours[0]:.2f}", f"{gflops:.1f}",
-                 f"{100 * gflops / (peak * cores):.0f} %"))
+    for side, suffix, tag, side_peak in (("bf16", "_bf16", "bf16", bf16_peak),
+                                         ("ours", "", "fp32", peak)):
+        if key + suffix not in results[side]:
+            continue
+        ours = results[side][key + suffix][1]
+        torch_same = results[same][tkey][1]
+        best, run = best_torch(tkey, 0)
+        gflops = ours[3] / (ours[0] * 1e6)
+        cores = 2 if same == "t2" else 1
+        share = f"{100 * gflops / (side_peak * cores):.0f} %" if side_peak > 0 else "-"
+        rows.append((f"{label}, ours {tag} [ms]", f"{ours[0]:.2f}",
+                     f"{torch_same[0]:.2f} ({LABELS[same]})", f"{torch_same[0] / ours[0]:.2f}",
+                     f"{best:.2f} ({LABELS[run]})", f"{best / ours[0]:.2f}", f"{gflops:.1f}",
+                     share))
 for key, label in TICKS:
     for index, stat in ((0, "p50"), (1, "p99")):
         ours = results["ours"][key][1][index]
@@ -178,9 +207,14 @@ print("-+-".join("-" * w for w in widths))
 for row in rows:
     show(row)
 print(f"\nWall-clock medians; ratio = PyTorch / ours (> 1: ours faster). GFLOP/s from the "
-      f"analytic matrix-product FLOPs printed above; % of the measured {simd} FMA peak of the cores used "
-      f"({peak:.0f} GFLOP/s per core, {2 * peak:.0f} for both). Latency p99s include preemption by other "
-      f"processes whenever the load average (printed above) exceeds the core count.")
+      f"analytic matrix-product FLOPs printed above (the whole step's time, its non-product "
+      f"work included); fp32 rows: % of the measured {simd} FMA peak of the cores used "
+      f"({peak:.0f} GFLOP/s per core, {2 * peak:.0f} for both); bf16 rows (kernel "
+      f"{bf16_kernel}): % of the measured vdpbf16ps peak "
+      + (f"({bf16_peak:.0f} GFLOP/s per core, {2 * bf16_peak:.0f} for both)" if bf16_peak > 0
+         else "(not measured: no AVX512-BF16 here)")
+      + ". Latency p99s include preemption by other processes whenever the load average "
+      f"(printed above) exceeds the core count.")
 
 print("\nProcess CPU time per training step [ms] (all threads; less sensitive to other load),"
       "\nwith GFLOP/s per CPU second for ours and PyTorch 1 thr:")
@@ -190,6 +224,9 @@ for key, label, tkey, same in STEPS:
     ours_cpu = results["ours"][key][1][2]
     flops = results["ours"][key][1][3]
     cells = [f"ours {ours_cpu:.2f} ({flops / (ours_cpu * 1e6):.0f} GFLOP/s)"]
+    if key + "_bf16" in results["bf16"]:
+        bf16_cpu = results["bf16"][key + "_bf16"][1][2]
+        cells.append(f"ours bf16 {bf16_cpu:.2f} ({flops / (bf16_cpu * 1e6):.0f} GFLOP/s)")
     for r in ("t1", "t1b", "t2"):
         if tkey in results[r]:
             cpu = results[r][tkey][1][2]
@@ -201,14 +238,30 @@ for key, label, tkey, same in STEPS:
 
 print("\nTargets:")
 for key, label, tkey, same in STEPS:
-    if key not in results["ours"]:
-        continue
-    ours = results["ours"][key][1][0]
-    ratio = results[same][tkey][1][0] / ours
-    best, run = best_torch(tkey, 0)
-    print(f"  {label}: ours >= 2x faster than PyTorch: same threads ({LABELS[same]}) "
-          f"{ratio:.2f}x, best run {best / ours:.2f}x -> "
-          f"{'met' if min(ratio, best / ours) >= 2.0 else 'NOT met'}")
+    for side, suffix, tag in (("bf16", "_bf16", "bf16"), ("ours", "", "fp32")):
+        if key + suffix not in results[side]:
+            continue
+        ours = results[side][key + suffix][1][0]
+        ratio = results[same][tkey][1][0] / ours
+        best, run = best_torch(tkey, 0)
+        print(f"  {label}, ours {tag}: ours >= 2x faster than PyTorch: same threads "
+              f"({LABELS[same]}) {ratio:.2f}x, best run {best / ours:.2f}x -> "
+              f"{'met' if min(ratio, best / ours) >= 2.0 else 'NOT met'}")
+# Issue 46 item 2: on one thread, ours bf16 at least 2x PyTorch's best run (any threads).
+for key in ("sac_update", "elbo_200"):
+    if key + "_bf16" in results["bf16"]:
+        ours = results["bf16"][key + "_bf16"][1][0]
+        best, run = best_torch(key, 0)
+        fp32 = results["ours"][key][1][0] if key in results["ours"] else float("nan")
+        print(f"  issue 46: {key} ours bf16 1 thread {ours:.2f} ms (fp32 {fp32:.2f} ms, "
+              f"{fp32 / ours:.2f}x) vs PyTorch best {best:.2f} ms ({LABELS[run]}): "
+              f"{best / ours:.2f}x -> {'met' if best / ours >= 2.0 else 'NOT met'}")
+        # The same on process CPU time (what other load on a shared machine distorts least):
+        # PyTorch's lowest CPU time of its runs against ours bf16 on one thread.
+        ours_cpu = results["bf16"][key + "_bf16"][1][2]
+        best_cpu, run_cpu = best_torch(key, 2)
+        print(f"  issue 46 (CPU time): {key} ours bf16 {ours_cpu:.2f} ms vs PyTorch lowest "
+              f"{best_cpu:.2f} ms ({LABELS[run_cpu]}): {best_cpu / ours_cpu:.2f}x")
 for key, limit in (("belief_t10", 100.0), ("belief_t32", 100.0), ("policy_act", 30.0)):
     p99 = results["ours"][key][1][1]
     print(f"  {key} p99 {p99:.1f} us <= {limit:.0f} us: {'met' if p99 <= limit else 'NOT met'}")
