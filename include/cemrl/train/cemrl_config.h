@@ -54,6 +54,10 @@ struct TrainLoopConfig {
   // kernel where the CPU has it, the same bits emulated elsewhere). Collection,
   // relabelling, evaluation and the nodes stay fp32 whatever this says.
   nn::Precision precision = nn::Precision::Fp32;
+  // train.collect_beside_updates: collect the next epoch's episodes on a thread of their
+  // own, with a copy of the policy and encoder taken before this epoch's updates, while
+  // the updates run (one epoch of policy lag; beside_collection.h).
+  bool collect_beside_updates = false;
 };
 
 // Evaluation: deterministic policy, zero context at start, online z every tick.

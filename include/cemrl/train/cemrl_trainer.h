@@ -9,6 +9,7 @@
 #include "cemrl/data/replay_buffer.h"
 #include "cemrl/env/environment.h"
 #include "cemrl/model/cemrl_model.h"
+#include "cemrl/train/beside_collection.h"
 #include "cemrl/train/cemrl_config.h"
 #include "cemrl/train/collector.h"
 #include "cemrl/train/epoch_log.h"
@@ -72,6 +73,10 @@ class CemrlTrainer {
 
  private:
   bool pearl() const { return config_.train.context_mode == ContextMode::Pearl; }
+  // update(), with train.collect_beside_updates the next epoch's batch collected beside
+  // the learning when collect_ahead (runEpoch; never for transitions from outside).
+  EpochLog updateEpoch(double collect_return, double collect_seconds, bool collect_ahead);
+  int collectSteps() const;
   // The parts of update(), each timed into log.seconds.
   void learn(EpochLog& log);
   SacLosses trainSac(int steps);
@@ -98,6 +103,9 @@ class CemrlTrainer {
   std::unordered_map<uint64_t, int> episode_task_;
   PearlContext pearl_context_;
   std::unique_ptr<Collector> collector_;
+  // train.collect_beside_updates: every collection episode comes from it (epoch 1's
+  // before any update too), so that episodes are numbered in one sequence.
+  std::unique_ptr<BesideCollection> beside_;
   SacBatchBuilder batch_builder_;
   SacBatch<float> batch_;
   std::vector<int> slots_;

@@ -194,6 +194,7 @@ CemrlConfig CemrlConfig::fromYaml(const YAML::Node& root) {
   require(next_z == "next" || next_z == "same",
           "train.next_z must be next or same, got '" + next_z + "'");
   t.same_next_z = next_z == "same";
+  t.collect_beside_updates = tr.get("collect_beside_updates", t.collect_beside_updates);
   {
     const std::string name = tr.get("precision", std::string(nn::precisionName(t.precision)));
     const std::optional<nn::Precision> precision = nn::precisionFromName(name);
@@ -238,6 +239,13 @@ CemrlConfig CemrlConfig::fromYaml(const YAML::Node& root) {
   require(!c.ablation.oracle_z || c.env.tasks.baseTasks().size() == 1,
           "ablation.oracle_z needs a single base task (env.tasks), got " +
               std::to_string(c.env.tasks.baseTasks().size()));
+
+  // Collection on its own thread shares no stream with the updates (beside_collection.h):
+  // the ablation's noise and pearl's episode-task index would be.
+  require(!t.collect_beside_updates ||
+              (t.context_mode == ContextMode::Cemrl && !c.ablation.active()),
+          "train.collect_beside_updates needs train.context_mode cemrl and no z ablation "
+          "(their streams are shared with the updates)");
 
   if (t.context_mode == ContextMode::Pearl) {
     // PEARL's posterior is a single Gaussian: with K > 1 the mixture's class fusion

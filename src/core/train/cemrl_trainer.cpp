@@ -63,6 +63,7 @@ CemrlTrainer::CemrlTrainer(const CemrlConfig& config, std::string out_dir)
   } else {
     collector_ = std::make_unique<CemrlCollector>(config_, *env_, rng_, ablation_);
   }
+  if (config.train.collect_beside_updates) beside_ = std::make_unique<BesideCollection>(config_);
   batch_.resize(config.sac, config.train.sac_batch_size);
   dir_.writeConfig(config.yaml);
 }
@@ -77,22 +78,50 @@ void CemrlTrainer::run(const std::function<void(const EpochLog&)>& on_epoch) {
   if (model_->epoch % config_.train.checkpoint_every != 0) saveCheckpoint();
 }
 
+int CemrlTrainer::collectSteps() const {
+  return config_.train.collect_steps > 0 ? config_.train.collect_steps
+                                         : config_.env.episode_length;
+}
+
 EpochLog CemrlTrainer::runEpoch() {
   const double start = now();
-  const int steps = config_.train.collect_steps > 0 ? config_.train.collect_steps
-                                                     : config_.env.episode_length;
-  const double collect_return =
-      collector_->collect(config_.train.collect_episodes, steps, *model_, *buffer_);
-  return update(collect_return, now() - start);
+  if (!beside_) {
+    const double collect_return =
+        collector_->collect(config_.train.collect_episodes, collectSteps(), *model_, *buffer_);
+    return update(collect_return, now() - start);
+  }
+  // Beside the updates: this epoch's batch was collected during the last epoch's updates
+  // (staged, also across a resume); only the first epoch has none and collects it here,
+  // with the initial weights.
+  if (!beside_->staged()) {
+    beside_->start(*model_, config_.train.collect_episodes, collectSteps(), model_->epoch);
+    beside_->finish();
+  }
+  const double collect_return = beside_->stagedReturn();
+  model_->env_steps += static_cast<uint64_t>(beside_->moveInto(*buffer_));
+  return updateEpoch(collect_return, now() - start, true);
 }
 
 EpochLog CemrlTrainer::update(double collect_return, double collect_seconds) {
+  return updateEpoch(collect_return, collect_seconds, false);
+}
+
+EpochLog CemrlTrainer::updateEpoch(double collect_return, double collect_seconds,
+                                   bool collect_ahead) {
   const double start = now();
   EpochLog log;
   log.epoch = ++model_->epoch;
   log.collect_return = collect_return;
   log.seconds.collect = collect_seconds;
+  // The next epoch's batch, with a copy of the weights before this epoch's updates (one
+  // epoch of lag), also after the last epoch: a run resumed with more epochs then trains
+  // on the batch a straight run would have (the checkpoint stages it).
+  if (collect_ahead) {
+    beside_->start(*model_, config_.train.collect_episodes, collectSteps(), log.epoch);
+  }
   if (buffer_->size() > 0) learn(log);
+  // The collection time the updates did not hide: the wait for its thread.
+  if (collect_ahead) log.seconds.collect += beside_->finish();
   if (config_.eval.episodes > 0 && log.epoch % config_.eval.every == 0) evaluate(log);
   log.env_steps = model_->env_steps;
   log.target_entropy = model_->sac().targetEntropy();
@@ -210,7 +239,10 @@ void CemrlTrainer::writeState(Checkpoint& full) const {
   full.putText("trainer.rng", rngState(rng_));
   // Only with an ablation: checkpoints of plain runs stay as they were.
   if (ablation_.active()) full.putText("trainer.ablation_rng", ablation_.rngState());
-  full.putInt("trainer.episodes_collected", static_cast<int64_t>(collector_->episodesCollected()));
+  full.putInt("trainer.episodes_collected",
+              static_cast<int64_t>(beside_ ? beside_->episodesCollected()
+                                           : collector_->episodesCollected()));
+  if (beside_ && config_.train.snapshot_buffer) beside_->write(full);
   full.putInt("trainer.buffer_total", static_cast<int64_t>(buffer_->totalAdded()));
   // The replay buffer in the same file: one rename commits everything resume needs, so
   // a kill at any moment leaves the previous state or the new one.
@@ -291,6 +323,7 @@ void CemrlTrainer::readState(const Checkpoint& full) {
     reconstruction->setPearlContext(&pearl_context_);
   }
   const auto episodes = static_cast<uint64_t>(full.integer("trainer.episodes_collected"));
+  if (beside_) beside_->read(full, path);  // before the commit below: it may throw
 
   // All read: commit. The threads are this run's choice (they change no result).
   model->sac().setThreads(config_.train.threads);
@@ -303,6 +336,7 @@ void CemrlTrainer::readState(const Checkpoint& full) {
   ablation_ = ablation;
   episode_task_ = std::move(episode_task);
   collector_->setEpisodesCollected(episodes);
+  if (beside_) beside_->setEpisodesCollected(episodes);
 }
 
 }  // namespace cemrl
