@@ -9,9 +9,25 @@ endif()
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
-option(CEMRL_NATIVE "Optimise for the building machine's CPU (-march=native)" ON)
+# Off (the default): baseline x86-64, so that a binary built here (a Debian package, a CI
+# Docker image) runs on any x86-64 CPU; our float kernels are compiled per instruction set
+# below and picked at run time from the CPU's features (sgemm_blocked.cpp). On: the whole
+# build for this machine's CPU only (it dies with SIGILL on an older one).
+option(CEMRL_NATIVE "Optimise for the building machine's CPU only (-march=native)" OFF)
 if(CEMRL_NATIVE)
   add_compile_options(-march=native)
+endif()
+# The instruction-set variants of the float kernel: only these files get the flags, and they
+# hold only their kernel's code (no shared inline code that the linker could pick for a
+# baseline caller); scripts/check_isa.sh checks both.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  set_source_files_properties(src/core/nn/sgemm_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
+  set_source_files_properties(src/core/nn/sgemm_avx512.cpp PROPERTIES
+    COMPILE_OPTIONS "-mavx512f;-mavx2;-mfma")
+  # This test runs the AVX-512 kernel's logic on emulated lanes through the AVX2 blocking:
+  # a test binary, never shipped, so it may need AVX2 + FMA (every machine we test on).
+  set_source_files_properties(test/unit/nn/test_sgemm_avx512_kernel.cpp PROPERTIES
+    COMPILE_OPTIONS "-mavx2;-mfma")
 endif()
 add_compile_options(-Wall -Wextra)
 

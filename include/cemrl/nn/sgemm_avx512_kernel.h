@@ -1,7 +1,7 @@
 #pragma once
 
 // The AVX-512 micro-kernel of our float product, written over its 16-float lane
-// operations (`Lanes`): on an AVX-512 build the intrinsics (Avx512Lanes), in the tests an
+// operations (`Lanes`): in sgemm_avx512.cpp the intrinsics (Avx512Lanes), in the tests an
 // emulation with the same semantics (fused multiply-add, masked loads that read nothing
 // past their mask), so that its tiles, tails and masks run, under the sanitizers too, on
 // the AVX2 machines we test on. Lanes supplies `Vec` and static zero, load, loadMasked
@@ -19,6 +19,9 @@
 #endif
 
 namespace cemrl::nn::sgemm {
+// Unnamed: each file gets its own copy, built with its own instruction set (as in
+// sgemm_blocking.h).
+namespace {
 
 // Lane i of a 16-lane operation is on where bit i is set (__mmask16's layout).
 using Mask16 = std::uint16_t;
@@ -134,4 +137,5 @@ struct Avx512Lanes {
 };
 #endif
 
+}  // namespace
 }  // namespace cemrl::nn::sgemm

@@ -4,11 +4,23 @@
 
 namespace cemrl::nn {
 
-// Our float kernel of this build: "avx512" (-march=native on an AVX-512 CPU), "avx2"
-// (AVX2 + FMA), or nullptr (neither: gemm<float> then uses Eigen's product).
+// The variants of our float kernel. Each is compiled for its instruction set in its own
+// file (sgemm_avx2.cpp, sgemm_avx512.cpp, with -mavx2 -mfma / -mavx512f), the rest of the
+// build for baseline x86-64 (CMakeLists.txt, CEMRL_NATIVE); Auto is the best one that this
+// CPU runs, picked once at the first call from __builtin_cpu_supports.
+enum class SgemmKernel {
+  Auto,
+  Avx2,    // AVX2 + FMA: 16 x 6 register tiles
+  Avx512,  // AVX-512F (+ FMA): 32 x 12 register tiles
+};
+
+// Auto's kernel on this CPU: "avx512", "avx2", or nullptr (neither: gemm<float> then uses
+// Eigen's product).
 const char* sgemmKernelName();
 inline bool haveSgemmKernel() { return sgemmKernelName() != nullptr; }
-// Whether an m x n x k product op(A) op(B) is faster on our kernel than on Eigen's
+// Whether this build has `kernel` and this CPU (and OS) runs it; Auto: any of them.
+bool haveSgemmKernel(SgemmKernel kernel);
+// Whether an m x n x k product op(A) op(B) is faster on Auto's kernel than on Eigen's
 // (false without one).
 bool sgemmKernelPays(Index m, Index n, Index k, bool transpose_a, bool transpose_b);
 
@@ -20,9 +32,32 @@ bool sgemmKernelPays(Index m, Index n, Index k, bool transpose_a, bool transpose
 // leave it at about half of the peak too. Ours: register tiles of 32 x 12 (AVX-512, 24
 // accumulators) or 16 x 6 (AVX2, 12 of 16 registers) over packed panels, blocked as BLIS
 // does (B block in L3, A block in L2, a B micro-panel in L1), packing buffers per thread.
-// Without either instruction set in the build it throws std::logic_error.
+// Both variants give the same bits: each element is summed from zero, one FMA per depth
+// in order, a block of 256 depths at a time, the blocks added to C in order.
+// `kernel` other than Auto (the tests' hook) runs that variant; it, or Auto where the CPU
+// runs neither, throws std::logic_error where haveSgemmKernel(kernel) is false.
 void sgemmBlocked(Index m, Index n, Index k, const float* a, Index lda, bool transpose_a,
                   const float* b, Index ldb, bool transpose_b, float* c, Index ldc,
-                  bool accumulate);
+                  bool accumulate, SgemmKernel kernel = SgemmKernel::Auto);
 
+namespace sgemm {
+
+// One variant as its own file compiles it: its name, the smallest products worth its
+// packing (sgemmKernelPays), and its product (sgemmBlocked's arguments).
+struct KernelVariant {
+  const char* name;
+  Index min_rows, min_forward_rows, min_cols;
+  Index direct_below_cols, min_direct_cols;
+  void (*product)(Index m, Index n, Index k, const float* a, Index lda, bool transpose_a,
+                  const float* b, Index ldb, bool transpose_b, float* c, Index ldc,
+                  bool accumulate);
+};
+
+// Defined in the variants' files; nullptr where the build has no such variant (not
+// x86-64). Only these and the functions inside those files carry the instructions
+// beyond baseline x86-64: their names say avx2 / avx512 (scripts/check_isa.sh).
+const KernelVariant* variant_avx2();
+const KernelVariant* variant_avx512();
+
+}  // namespace sgemm
 }  // namespace cemrl::nn

@@ -3,12 +3,18 @@
 // The BLIS-style blocking that our float kernels share (sgemm_blocked.h is the API): the
 // loop over blocks, the strided packing, and the one-column path. A template over the
 // kernel so that a test can run the AVX-512 kernel's logic through it on an AVX2 CPU
-// (sgemm_avx512_kernel.h). The loop and the one-column path need AVX2 + FMA in the build
-// (AVX-512 CPUs have both).
+// (sgemm_avx512_kernel.h). The loop and the one-column path need AVX2 + FMA in the
+// translation unit (AVX-512 CPUs have both): the kernels' own files (sgemm_avx2.cpp,
+// sgemm_avx512.cpp) are compiled with those flags, the rest of the build is not.
+//
+// Everything here is in an unnamed namespace: each file that includes this gets its own
+// copy, compiled with that file's instruction set. As ordinary inline templates, one copy
+// (say the AVX-512 file's packStrided) would be kept by the linker for the whole program,
+// and a baseline caller (gemm_bf16.cpp's emulation) would run AVX-512 code on a CPU
+// without it.
 
 #include <algorithm>
 
-#include "cemrl/nn/packing_scratch.h"
 #include "cemrl/nn/types.h"
 
 #if defined(__AVX2__) && defined(__FMA__)
@@ -18,6 +24,13 @@
 #endif
 
 namespace cemrl::nn::sgemm {
+
+// Packing buffer `which` (0 or 1) of the calling thread, at least `size` floats
+// (nn::packingScratch): not inline, so that the Eigen code behind it is compiled once, at
+// the baseline, and not in the kernels' files.
+float* blockScratch(int which, Index size);
+
+namespace {
 
 // One panel (W lanes x kc depth, lane index fastest) from lanes that are strided (lane i,
 // depth p at base[p + i * ld]); lanes past `lanes` zero. Shared by both kernels' pack.
@@ -128,8 +141,8 @@ void blockedProduct(Index m, Index n, Index k, const float* a, Index lda, bool t
   const Index nc_max = (std::min(n, kNc) + kNr - 1) / kNr * kNr;
   // A read in place (not packed): only where the kernel asks for it.
   const bool in_place = !transpose_a && n < K::kDirectBelowCols;
-  float* block_a = packingScratch<float>(0, in_place ? 0 : mc_max * kc_max);
-  float* block_b = packingScratch<float>(1, nc_max * kc_max);
+  float* block_a = blockScratch(0, in_place ? 0 : mc_max * kc_max);
+  float* block_b = blockScratch(1, nc_max * kc_max);
   for (Index j0 = 0; j0 < n; j0 += kNc) {
     const Index nc = std::min(kNc, n - j0);
     for (Index p0 = 0; p0 < k; p0 += kKc) {
@@ -160,4 +173,5 @@ void blockedProduct(Index m, Index n, Index k, const float* a, Index lda, bool t
 
 #endif  // AVX2 + FMA
 
+}  // namespace
 }  // namespace cemrl::nn::sgemm
