@@ -9,11 +9,13 @@ endif()
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
-# Off (the default): baseline x86-64, so that a binary built here (a Debian package, a CI
-# Docker image) runs on any x86-64 CPU; our float kernels are compiled per instruction set
-# below and picked at run time from the CPU's features (sgemm_blocked.cpp). On: the whole
-# build for this machine's CPU only (it dies with SIGILL on an older one).
-option(CEMRL_NATIVE "Optimise for the building machine's CPU only (-march=native)" OFF)
+# On (the default for now): the whole build for this machine's CPU only (a binary dies
+# with SIGILL on an older one). Off: baseline x86-64, so that a binary built here (a
+# Debian package, a CI Docker image) runs on any x86-64 CPU; our float kernels are
+# compiled per instruction set below and picked at run time from the CPU's features
+# (sgemm_blocked.cpp), but Eigen's own code drops to SSE2, which makes training steps
+# 1.3-1.45x slower on Zen 5 (docs/benchmarks.md), hence not yet the default.
+option(CEMRL_NATIVE "Optimise for the building machine's CPU only (-march=native)" ON)
 if(CEMRL_NATIVE)
   add_compile_options(-march=native)
 endif()
