@@ -46,7 +46,10 @@ file(GLOB_RECURSE CEMRL_CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp)
 add_library(cemrl_core ${CEMRL_CORE_SOURCES})
 target_include_directories(cemrl_core PUBLIC include)
 target_link_libraries(cemrl_core PUBLIC Eigen3::Eigen mujoco::mujoco yaml-cpp Threads::Threads)
-# Where the tools and tests find models/ and config/ when run from the build tree.
+# packageDir() finds an install space's share/cemrl_ros from its own library (dladdr).
+target_link_libraries(cemrl_core PRIVATE ${CMAKE_DL_LIBS})
+# packageDir()'s last resort, for the devel space and the tests: this source tree. An
+# install space never needs it (share/cemrl_ros beside its lib/ comes first).
 target_compile_definitions(cemrl_core PUBLIC
   CEMRL_PACKAGE_DIR="${PROJECT_SOURCE_DIR}")
 
@@ -88,6 +91,9 @@ foreach(src ${CEMRL_BENCH_SOURCES})
   add_executable(${name} ${src})
   if(name MATCHES "_node$")
     target_link_libraries(${name} cemrl_ros)
+    # bench/*.launch start these: installed with them, so an installed robot can be
+    # benchmarked too.
+    install(TARGETS ${name} RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
   else()
     target_link_libraries(${name} cemrl_core)
   endif()
@@ -98,7 +104,21 @@ install(TARGETS cemrl_core cemrl_ros cemrl_nodelets
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+# share/cemrl_ros: what $(find cemrl_ros)/... in the launch files names and what
+# packageDir() looks for (models/ and config/) in an install space.
 install(DIRECTORY launch config models weights DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(FILES bench/graph_bench.launch bench/lockstep_bench.launch
+  DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/bench)
+# The Python tools users run on their runs, bags and traces (rosrun cemrl_ros X.py); the
+# check_*.py and test_summary.py ones check this repository and stay in it. Installed
+# beside them, the two modules they import (the script's folder is on sys.path).
+catkin_install_python(PROGRAMS
+  scripts/buffer_direction_stats.py scripts/diagnose_holds.py scripts/plot_bag.py
+  scripts/plot_compare.py scripts/plot_encoding.py scripts/plot_training.py
+  scripts/seed_curves.py
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(FILES scripts/rank_correlation.py scripts/trace_csv.py
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # ---------------------------------------------------------------- tests
 if(CATKIN_ENABLE_TESTING)

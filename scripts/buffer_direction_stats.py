@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """What a direction run's replay buffer holds: how much of it needs the task to explain.
 
 usage: buffer_direction_stats.py RUN/checkpoint.ckpt [...] [--bin STEPS]

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Check that every relative link in the package's Markdown files leads somewhere.
 
 usage: check_docs.py [REPO]

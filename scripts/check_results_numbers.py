@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Check that every number of the README's top results table comes from a results file.
 
 usage: check_results_numbers.py [REPO] [--readme FILE] [--results DIR]

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Where a velocity model does not hold its goal: is it the belief or the policy?
 
 usage: diagnose_holds.py TRACE.csv [TRACE2.csv ...] [--settle N] [--gap V] [--min-ticks N]
@@ -27,12 +27,16 @@ belief_map_goals, belief_map_rho: Spearman rho of the map's per-goal medians) an
 segment (P: the goal before the change, "start" at an episode start).
 """
 import argparse
+import os
 import sys
 
 import numpy as np
 
-from rank_correlation import spearman
-from trace_csv import read_rows
+# Its own folder first: catkin's devel-space relay (rosrun in a devel space) runs this
+# file from devel/lib/cemrl_ros, where its sibling modules are not.
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from rank_correlation import spearman  # noqa: E402
+from trace_csv import read_rows  # noqa: E402
 
 REQUIRED = ["episode", "step", "task_param", "forward_velocity", "z0", "task_family"]
 CAUSES = ("belief_at_goal", "belief_at_robot", "belief_at_mirror", "belief_elsewhere")

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Turn a bag of transitions (and beliefs) into PNG plots.
 
 usage: plot_bag.py BAG [--transition-topic transition] [--belief-topic belief]

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Plot the evaluation returns of several cemrl_train runs against env steps (PNG).
 
 usage: plot_compare.py A/progress.csv B/progress.csv ... --label A --label B
@@ -16,11 +16,16 @@ follow the task falls behind even when its fixed-task return is high.
 """
 import argparse
 import math
+import os
+import sys
 
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+# Its own folder first: catkin's devel-space relay (rosrun in a devel space) runs this
+# file from devel/lib/cemrl_ros, where its sibling modules are not.
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from plot_training import REFERENCE, column, finite, plot_reference, read  # noqa: E402
 
 

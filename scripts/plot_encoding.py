@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Plot the task encoding z against the true task from cemrl_eval --trace CSVs (PNG).
 
 usage: plot_encoding.py TRACE.csv [TRACE2.csv ...] [--out-prefix PREFIX] [--settle N] [--title T]
@@ -21,6 +21,7 @@ scale of the goals on its way); with several classes, the first tick whose most 
 class is the segment's settled majority class (z0 belongs to different classes there).
 """
 import argparse
+import os
 import re
 import sys
 
@@ -29,6 +30,9 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+# Its own folder first: catkin's devel-space relay (rosrun in a devel space) runs this
+# file from devel/lib/cemrl_ros, where its sibling modules are not.
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from rank_correlation import spearman  # noqa: E402
 from trace_csv import read_rows  # noqa: E402
 

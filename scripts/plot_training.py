@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Plot a cemrl_train progress.csv as learning curves (PNG).
 
 usage: plot_training.py RUN_DIR/progress.csv [--out curve.png] [--reference NAME]

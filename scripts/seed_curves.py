@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Learning-curve figures over training seeds, from their progress.csv files.
 
 usage: seed_curves.py --reference NAME PROGRESS.csv [PROGRESS.csv ...]

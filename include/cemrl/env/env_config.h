@@ -100,7 +100,11 @@ struct EnvConfig {
   std::string resolvedModelFile() const;
 };
 
-// Package root (models/, config/): $CEMRL_PACKAGE_DIR if set, else the build's source dir.
+// Package root (models/, config/, weights/), the first of: $CEMRL_PACKAGE_DIR (must be a
+// directory); PREFIX/share/cemrl_ros of the install space this code runs from (found from
+// libcemrl_core's or the executable's location: PREFIX/lib, PREFIX/lib/cemrl_ros) if it
+// holds models/ and config/; the source dir of the build (devel space, tests). Throws,
+// naming every place it looked, when none holds them.
 std::string packageDir();
 
 }  // namespace cemrl

@@ -1,8 +1,11 @@
 #include "cemrl/env/env_config.h"
 
+#include <dlfcn.h>  // dladdr: where packageDir() itself was loaded from
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <stdexcept>
 
 #include "cemrl/env/task_set.h"
@@ -233,9 +236,71 @@ std::string EnvConfig::resolvedModelFile() const {
   return packageDir() + "/models/" + robot + ".xml";
 }
 
+namespace {
+
+// A package root holds both models/ (every Environment) and config/ (configPath());
+// devel/share/cemrl_ros exists too but holds only catkin's cmake files, so existence
+// alone would pick it.
+bool isPackageRoot(const std::filesystem::path& dir) {
+  std::error_code ec;
+  return std::filesystem::is_directory(dir / "models", ec) &&
+         std::filesystem::is_directory(dir / "config", ec);
+}
+
+}  // namespace
+
 std::string packageDir() {
-  if (const char* dir = std::getenv("CEMRL_PACKAGE_DIR")) return dir;
-  return CEMRL_PACKAGE_DIR;
+  namespace fs = std::filesystem;
+  if (const char* dir = std::getenv("CEMRL_PACKAGE_DIR")) {
+    // An explicit choice is never second-guessed by a fallback, but a typo must not
+    // surface later as a model that "cannot be loaded" from a path nobody chose.
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec)) {
+      throw std::runtime_error(std::string("CEMRL_PACKAGE_DIR='") + dir +
+                               "' is not a directory (unset it to use the installed or "
+                               "source package)");
+    }
+    return dir;
+  }
+  // The install space (catkin_make install, a Debian package): the binaries carry no
+  // path of it (it may be copied or relocated), so find share/cemrl_ros from where the
+  // code runs. Two anchors: the shared library holding this function (dladdr: right
+  // for nodes, tools and nodelets alike, whose executable is nodelet's own), and the
+  // executable (/proc/self/exe: right when the core is linked statically). A library
+  // sits in PREFIX/lib, an executable in PREFIX/lib/cemrl_ros; the core stays ROS-free,
+  // so this is catkin's layout rather than ros::package.
+  std::vector<fs::path> binaries;
+  Dl_info info{};
+  if (dladdr(reinterpret_cast<void*>(&packageDir), &info) != 0 && info.dli_fname != nullptr &&
+      info.dli_fname[0] != '\0') {
+    std::error_code ec;
+    const fs::path lib = fs::absolute(info.dli_fname, ec);
+    if (!ec) binaries.push_back(lib);
+  }
+  {
+    std::error_code ec;
+    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+    if (!ec) binaries.push_back(exe);
+  }
+  std::vector<fs::path> tried;
+  for (const fs::path& binary : binaries) {
+    for (const char* up : {"..", "../.."}) {
+      const fs::path share = (binary.parent_path() / up / "share" / "cemrl_ros").lexically_normal();
+      if (std::find(tried.begin(), tried.end(), share) != tried.end()) continue;
+      tried.push_back(share);
+      if (isPackageRoot(share)) return share.string();
+    }
+  }
+  // Last, the source tree this was built from: the devel space and the unit tests.
+  const fs::path source = CEMRL_PACKAGE_DIR;
+  tried.push_back(source);
+  if (isPackageRoot(source)) return source.string();
+  std::string where;
+  for (const fs::path& dir : tried) where += (where.empty() ? "" : ", ") + dir.string();
+  throw std::runtime_error(
+      "cemrl_ros package directory (models/ and config/) not found: CEMRL_PACKAGE_DIR is "
+      "unset and none of these holds both: " + where +
+      "; install the package (catkin_make install) or set CEMRL_PACKAGE_DIR");
 }
 
 }  // namespace cemrl
