@@ -12,8 +12,8 @@
 #     nodes load the installed checkpoint.
 # A copy rather than the install space in place: it proves the space is relocatable too,
 # and hiding everything the build knows (the binaries still carry the source path as
-# packageDir()'s last resort) proves nothing outside the copy is read. Needs root (the
-# mount namespace); about a minute on top of an existing build.
+# packageDir()'s last resort) proves nothing outside the copy is read. Needs root or
+# unprivileged user namespaces (the mount namespace); about a minute on top of a build.
 #   CEMRL_WS=/path/to/ws scripts/check_install.sh      (default: .ws/ in the clone)
 # Non-zero, with the reason, on any failure; cleans up after itself either way.
 set -euo pipefail
@@ -33,8 +33,12 @@ fail() { log "FAIL: $*"; exit 1; }
 
 { [ -d "$ws/build" ] && [ -e "$ws/src/cemrl_ros" ]; } ||
   fail "no built workspace in $ws (run: CEMRL_WS=$ws scripts/cemrl.sh build)"
-[ "$(id -u)" -eq 0 ] ||
-  fail "must run as root: the source tree is hidden in a private mount namespace (unshare -m)"
+# The source tree is hidden in a private mount namespace: as root a plain one, else in
+# a user namespace of its own (Debian 12 allows them unprivileged by default).
+unshare_opts=(--mount --propagation private)
+[ "$(id -u)" -eq 0 ] || unshare_opts=(--map-root-user "${unshare_opts[@]}")
+unshare "${unshare_opts[@]}" true 2>/dev/null ||
+  fail "cannot make a private mount namespace (unshare ${unshare_opts[*]}): run as root"
 src=$(readlink -f "$ws/src/cemrl_ros")
 ws=$(readlink -f "$ws")
 
@@ -127,11 +131,16 @@ run_graph() {
   setsid roslaunch -p "$port" "$@" >"$logf" 2>&1 &
   launch_pid=$!
   local counted rc=0
-  counted=$(timeout 90 /usr/bin/python3 "$tmp/count.py" "$ticks" 2>"$logf.count") || rc=$?
+  counted=$(timeout 90 /usr/bin/python3 "$tmp/count.py" "$ticks" "$launch_pid" \
+    2>"$logf.count") || rc=$?
   # Its verdict is its last line (rospy prints "master may not be running yet" before).
   counted=$(tail -n 1 <<<"$counted")
-  if [ "$rc" -ne 0 ] || ! kill -0 "$launch_pid" 2>/dev/null; then
-    tail -n 30 "$logf" "$logf.count" >&2
+  local state
+  state=$(ps -o stat= -p "$launch_pid" 2>/dev/null || true)
+  if [ "$rc" -ne 0 ] || [ -z "$state" ] || [ "${state:0:1}" = Z ]; then
+    # The errors first: a dying required node buries them under roslaunch's shutdown.
+    grep -E 'ERROR|FATAL|died|cannot|refused' "$logf" | head -n 20 >&2 || true
+    tail -n 12 "$logf" "$logf.count" >&2
     [ "$rc" -ne 124 ] || counted="timed out after 90 s"
     fail "$name: fewer than $ticks beliefs and actions, or the launch died: $counted"
   fi
@@ -148,12 +157,13 @@ run_graph() {
 }
 
 # Counts beliefs and actions of a running graph until argv[1] of each arrived; exits
-# non-zero on a belief or action of no model (version 0), an empty or a non-finite one.
+# non-zero on a belief or action of no model (version 0), an empty or a non-finite one,
+# and as soon as the launch (pid argv[2]) has gone.
 cat >"$tmp/count.py" <<'PY'
-import math, sys
+import math, os, sys
 import rospy
 from cemrl_ros.msg import Action, TaskBelief
-need = int(sys.argv[1])
+need, launch = int(sys.argv[1]), int(sys.argv[2])
 n = {"belief": 0, "action": 0}
 bad = []
 versions = set()
@@ -169,7 +179,17 @@ def on_action(m):
 rospy.init_node("check_install", anonymous=True)
 rospy.Subscriber("/belief", TaskBelief, on_belief, queue_size=1000)
 rospy.Subscriber("/action", Action, on_action, queue_size=1000)
+def launch_alive():
+    # Gone, or a zombie (its parent, the shell, reaps it only after this script).
+    try:
+        with open("/proc/%d/stat" % launch) as f:
+            return f.read().rsplit(")", 1)[1].split()[0] != "Z"
+    except OSError:
+        return False
 while not rospy.is_shutdown() and min(n.values()) < need and not bad:
+    if not launch_alive():
+        bad.append("the launch exited")
+        break
     rospy.sleep(0.05)
 print("beliefs %d, actions %d (model versions %s)%s" % (n["belief"], n["action"], sorted(versions),
       "; bad: " + bad[0] if bad else ""))
@@ -185,7 +205,7 @@ INNER
 # LD_LIBRARY_PATH, CEMRL_PACKAGE_DIR) may lead back to the source tree.
 keep=(PATH=/usr/bin:/bin:/usr/sbin:/sbin HOME="$HOME" ROS_HOSTNAME="$ROS_HOSTNAME")
 [ -z "${OPENBLAS_CORETYPE:-}" ] || keep+=(OPENBLAS_CORETYPE="$OPENBLAS_CORETYPE")
-env -i "${keep[@]}" unshare --mount --propagation private \
+env -i "${keep[@]}" unshare "${unshare_opts[@]}" \
   bash "$tmp/inner.sh" "$tmp" "$ticks" "$src" "$ws" ||
   fail "the install space does not work without the source tree (above)"
 log "OK: the install space runs with $src and $ws hidden"
