@@ -125,6 +125,8 @@ case "$cmd" in
     # In a subshell: the sanitizer workspace below must not get this one as an underlay
     # (a program it lacks would be found here, uninstrumented).
     (ros_env; run_tests)
+    # The install space alone runs the demo, nodelets, a tool and scripts (issue 43.2).
+    log "install space without the source tree (scripts/check_install.sh)"; CEMRL_WS=$ws CEMRL_JOBS=$jobs "$repo/scripts/check_install.sh"
     # Every reader of outside data, fuzzed for a bounded time (FUZZ_SECONDS per target,
     # 20 by default; 0 replays the corpus and the crash regressions only).
     log "fuzzing (scripts/fuzz.sh)"
