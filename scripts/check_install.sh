@@ -90,6 +90,17 @@ done
 [ -f "$ckpt" ] || fail "not installed: $ckpt"
 log "rospack: cemrl_ros in $share"
 
+# Every installed launch file resolves from the copy: each $(find cemrl_ros)/... path,
+# include and arg (roslaunch --nodes parses the whole tree, starts nothing).
+for f in "$share"/launch/*.launch "$share"/bench/*.launch; do
+  args=()
+  # The one launch file without a default checkpoint.
+  [ "${f##*/}" != graph_bench.launch ] || args=(checkpoint:="$ckpt")
+  nodes=$(roslaunch --nodes cemrl_ros "${f##*/}" "${args[@]}" 2>&1) && [ -n "$nodes" ] ||
+    fail "installed ${f#"$share"/} does not resolve: $nodes"
+done
+log "every installed launch file resolves ($(ls "$share"/launch/*.launch "$share"/bench/*.launch | wc -l))"
+
 # An installed tool, on the installed weights (its config names the robot; the model
 # file must come from the installed share/).
 out=$(rosrun cemrl_ros cemrl_eval --checkpoint "$ckpt" --episodes 1 2>&1) ||
