@@ -9,7 +9,8 @@
 #     python3 first on PATH (pyenv's, which has no ROS modules, would be found there);
 #   - the demo (cheetah_nonstationary.launch, lockstep, its default installed checkpoint)
 #     and graph.launch as nodelets run a few hundred ticks: beliefs and actions flow, both
-#     nodes load the installed checkpoint.
+#     nodes load the installed checkpoint;
+#   - every installed launch file resolves (roslaunch --nodes).
 # A copy rather than the install space in place: it proves the space is relocatable too,
 # and hiding everything the build knows (the binaries still carry the source path as
 # packageDir()'s last resort) proves nothing outside the copy is read. Needs root or
@@ -55,7 +56,13 @@ tmp=$(mktemp -d /tmp/cemrl_check_install.XXXXXX)
 trap 'rm -rf "$tmp"' EXIT
 case "$tmp/" in "$ws"/* | "$src"/*) fail "temporary folder $tmp lies in what is to be hidden" ;; esac
 cp -a "$ws/install" "$tmp/install"
-log "install space copied to $tmp/install; hiding $src and $ws"
+# One mount for a folder inside the other (the default .ws/ lies in the clone; a
+# workspace may hold its source as src/cemrl_ros): the inner one vanishes with it.
+case "$ws/" in
+  "$src"/*) hide=("$src") ;;
+  *) case "$src/" in "$ws"/*) hide=("$ws") ;; *) hide=("$src" "$ws") ;; esac ;;
+esac
+log "install space copied to $tmp/install; hiding ${hide[*]}"
 
 # The checks run from a file of their own in the copy's folder: bash reads a script as
 # it goes, and this one is about to be hidden.
@@ -217,6 +224,6 @@ INNER
 keep=(PATH=/usr/bin:/bin:/usr/sbin:/sbin HOME="$HOME" ROS_HOSTNAME="$ROS_HOSTNAME")
 [ -z "${OPENBLAS_CORETYPE:-}" ] || keep+=(OPENBLAS_CORETYPE="$OPENBLAS_CORETYPE")
 env -i "${keep[@]}" unshare "${unshare_opts[@]}" \
-  bash "$tmp/inner.sh" "$tmp" "$ticks" "$src" "$ws" ||
+  bash "$tmp/inner.sh" "$tmp" "$ticks" "${hide[@]}" ||
   fail "the install space does not work without the source tree (above)"
-log "OK: the install space runs with $src and $ws hidden"
+log "OK: the install space runs with ${hide[*]} hidden"
