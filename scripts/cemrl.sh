@@ -133,6 +133,9 @@ case "$cmd" in
     # view, under Xvfb (software OpenGL) and tmux (issue 43).
     log "rviz and the belief monitor on the demo, under Xvfb and tmux (scripts/check_monitors.sh)"
     CEMRL_WS=$ws "$repo/scripts/check_monitors.sh"
+    # The install space alone runs the demo, nodelets, a tool and scripts (issue 43.2).
+    log "install space without the source tree (scripts/check_install.sh)"
+    CEMRL_WS=$ws CEMRL_JOBS=$jobs "$repo/scripts/check_install.sh"
     # Every reader of outside data, fuzzed for a bounded time (FUZZ_SECONDS per target,
     # 20 by default; 0 replays the corpus and the crash regressions only).
     log "fuzzing (scripts/fuzz.sh)"
