@@ -50,6 +50,10 @@ EXCEPTIONS = {
     "clang-14": "scripts/fuzz.sh only (libFuzzer), not part of the package's build",
     "libclang-rt-14-dev": "scripts/fuzz.sh only (libFuzzer's runtime)",
     "clang-tidy-14": "scripts/lint.sh only",
+    "rviz": "optional viewer, started only with rviz:=true (a user with a display)",
+    "xvfb": "scripts/check_monitors.sh only: the tests' display",
+    "xauth": "scripts/check_monitors.sh only: xvfb-run's display authority",
+    "tmux": "scripts/check_monitors.sh only: the terminal monitor's test",
     "catkin-lint": "scripts/lint.sh only",
     "python3-rosdep2": "rosdep itself: this check's real-rosdep half and a user's "
                        "`rosdep install`, not a dependency of the package",
