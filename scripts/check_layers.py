@@ -15,12 +15,15 @@ checked here.
 
 Order, low to high (a layer may include its own and lower layers only):
   env      robots, tasks, the MuJoCo simulation
-  config   the config types and their parser (issue 45: the ground floor above env)
   nn       layers, losses, optimisers, the matrix products
   io       checkpoints (of nn parameters: io/checkpoint.h includes nn/param.h, hence
            nn < io within the level the design gives nn, data and io), config_reader
   data     replay buffer, normaliser, context windows (same level as io: neither
            includes the other)
+  config   the config types of every part and their parser, CemrlConfig (issue 45:
+           the ground floor of model and train); above io for io's ConfigReader and
+           above nn for nn::Index in the network sizes, above env for EnvConfig and the
+           robot's dimensions
   model    the encoder, decoder, SAC, the model that bundles them
   control  the open-loop gait: a policy without learning, beside model
   train    the trainer, evaluators, schedules
@@ -35,7 +38,7 @@ import re
 import sys
 
 # Rank of each layer; equal ranks may not include each other.
-RANKS = {"env": 0, "config": 1, "nn": 2, "io": 3, "data": 3, "model": 4, "control": 4,
+RANKS = {"env": 0, "nn": 1, "io": 2, "data": 2, "config": 3, "model": 4, "control": 4,
          "train": 5, "tools": 6}
 INCLUDE = re.compile(r'^\s*#\s*include\s*[<"]([^">]+)[">]')
 

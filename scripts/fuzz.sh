@@ -37,16 +37,16 @@ log() { printf '[fuzz] %s\n' "$*" >&2; }
 # asserts on), to keep the build short; a fault there still shows as an assert or a
 # crash. Paths relative to the repository.
 readers="src/core/io/checkpoint.cpp src/core/io/crc32.cpp src/core/io/config_reader.cpp
-  src/core/train/cemrl_config.cpp src/core/train/latent_ablation.cpp src/core/env/env_config.cpp
+  src/core/config/cemrl_config.cpp src/core/train/latent_ablation.cpp src/core/env/env_config.cpp
   src/core/env/task.cpp
   src/core/model/cemrl_model.cpp src/core/data/replay_buffer.cpp src/core/data/normalizer.cpp
   src/core/nn/adam.cpp src/core/model/task_inference.cpp src/core/data/context_window.cpp
   src/ros/belief_conversions.cpp src/ros/transition_source.cpp src/ros/transition_wire_check.cpp"
-# Everything else the readers need: the robots and the networks (all of env/, model/,
+# Everything else the readers need: the robots and the networks (all of env/, config/, model/,
 # nn/, data/, io/), never the trainer loop or the nodes.
 support() {
   local f
-  for f in "$repo"/src/core/{env,model,nn,data,io}/*.cpp; do
+  for f in "$repo"/src/core/{env,config,model,nn,data,io}/*.cpp; do
     f=${f#"$repo"/}
     case " $(echo $readers) " in *" $f "*) ;; *) echo "$f" ;; esac
   done

@@ -10,7 +10,7 @@
 #include "guarded_main.h"
 
 #include "cemrl/train/cemrl_trainer.h"
-#include "cemrl/train/config_lookup.h"
+#include "cemrl/config/config_lookup.h"
 
 namespace {
 

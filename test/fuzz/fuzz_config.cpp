@@ -9,7 +9,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "cemrl/env/env_config.h"
-#include "cemrl/train/cemrl_config.h"
+#include "cemrl/config/cemrl_config.h"
 #include "fuzz_util.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

@@ -18,7 +18,7 @@
 
 #include "cemrl/io/checkpoint.h"
 #include "cemrl/model/cemrl_model.h"
-#include "cemrl/train/cemrl_config.h"
+#include "cemrl/config/cemrl_config.h"
 
 namespace graph_test {
 

@@ -13,7 +13,7 @@
 
 #include "../unit/train/run_command.h"
 #include "cemrl/env/env_config.h"
-#include "cemrl/train/cemrl_config.h"
+#include "cemrl/config/cemrl_config.h"
 #include "cemrl/train/cemrl_trainer.h"
 #include "trainer_fixture.h"
 

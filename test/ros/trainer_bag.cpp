@@ -38,7 +38,7 @@
 
 #include "cemrl/env/environment.h"
 #include "cemrl/model/cemrl_model.h"
-#include "cemrl/train/cemrl_config.h"
+#include "cemrl/config/cemrl_config.h"
 #include "cemrl_ros/Transition.h"
 #include "cemrl_ros/msg_conversions.h"
 #include "trainer_fixture.h"

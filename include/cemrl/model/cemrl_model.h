@@ -9,7 +9,7 @@
 #include "cemrl/model/decoder.h"
 #include "cemrl/model/gmm_encoder.h"
 #include "cemrl/model/sac.h"
-#include "cemrl/train/cemrl_config.h"
+#include "cemrl/config/cemrl_config.h"
 
 namespace cemrl {
 

@@ -166,7 +166,7 @@ class Sac {
   void setLogAlpha(Scalar log_alpha) { log_alpha_(0, 0) = log_alpha; }
   Scalar alpha() const;
   Scalar targetEntropy() const { return target_entropy_; }
-  // A scheduled target (train/step_schedule.h); throws std::invalid_argument if not finite.
+  // A scheduled target (config/step_schedule.h); throws std::invalid_argument if not finite.
   void setTargetEntropy(Scalar target);
   const SacConfig& config() const { return config_; }
 

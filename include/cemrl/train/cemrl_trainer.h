@@ -9,7 +9,7 @@
 #include "cemrl/data/replay_buffer.h"
 #include "cemrl/env/environment.h"
 #include "cemrl/model/cemrl_model.h"
-#include "cemrl/train/cemrl_config.h"
+#include "cemrl/config/cemrl_config.h"
 #include "cemrl/train/collector.h"
 #include "cemrl/train/epoch_log.h"
 #include "cemrl/train/latent_ablation.h"

@@ -6,7 +6,7 @@
 #include "cemrl/data/replay_buffer.h"
 #include "cemrl/env/environment.h"
 #include "cemrl/model/cemrl_model.h"
-#include "cemrl/train/cemrl_config.h"
+#include "cemrl/config/cemrl_config.h"
 
 namespace cemrl {
 

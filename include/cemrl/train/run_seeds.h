@@ -3,7 +3,7 @@
 #include <cstdint>
 #include <random>
 
-#include "cemrl/train/cemrl_config.h"
+#include "cemrl/config/cemrl_config.h"
 #include "cemrl/train/evaluator.h"
 
 // Every random source of a training run derives from config.train.seed, so that a run is

@@ -3,7 +3,7 @@
 #include <cstdint>
 
 #include "cemrl/model/sac.h"
-#include "cemrl/train/cemrl_config.h"
+#include "cemrl/config/cemrl_config.h"
 
 namespace cemrl {
 

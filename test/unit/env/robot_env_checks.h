@@ -14,7 +14,7 @@
 
 #include "cemrl/env/environment.h"
 #include "cemrl/io/config_reader.h"
-#include "cemrl/train/cemrl_config.h"
+#include "cemrl/config/cemrl_config.h"
 
 namespace cemrl::robot_env_checks {
 

@@ -12,7 +12,7 @@
 #include "cemrl/env/ant.h"
 #include "cemrl/env/environment.h"
 #include "cemrl/io/config_reader.h"
-#include "cemrl/train/cemrl_config.h"
+#include "cemrl/config/cemrl_config.h"
 #include "robot_env_checks.h"
 
 namespace cemrl {

@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "cemrl/env/environment.h"
-#include "cemrl/train/cemrl_config.h"
+#include "cemrl/config/cemrl_config.h"
 
 namespace cemrl {
 namespace {

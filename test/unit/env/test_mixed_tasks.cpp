@@ -9,7 +9,7 @@
 
 #include "cemrl/env/environment.h"
 #include "cemrl/env/task_reward.h"
-#include "cemrl/train/cemrl_config.h"
+#include "cemrl/config/cemrl_config.h"
 
 namespace cemrl {
 namespace {

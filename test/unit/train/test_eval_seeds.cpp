@@ -18,9 +18,9 @@
 #include <string>
 #include <vector>
 
-#include "cemrl/train/cemrl_config.h"
+#include "cemrl/config/cemrl_config.h"
 #include "cemrl/train/cemrl_trainer.h"
-#include "cemrl/train/config_lookup.h"
+#include "cemrl/config/config_lookup.h"
 #include "cemrl/train/evaluator.h"
 #include "run_command.h"
 

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "cemrl/model/cemrl_model.h"
-#include "cemrl/train/cemrl_config.h"
+#include "cemrl/config/cemrl_config.h"
 #include "tiny_config.h"
 
 namespace cemrl {

@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "cemrl/env/env_config.h"
-#include "cemrl/train/cemrl_config.h"
+#include "cemrl/config/cemrl_config.h"
 #include "cemrl/train/cemrl_trainer.h"
 #include "run_command.h"
 #include "tiny_config.h"

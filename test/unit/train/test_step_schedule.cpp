@@ -13,9 +13,9 @@
 #include <string>
 #include <vector>
 
-#include "cemrl/train/cemrl_config.h"
+#include "cemrl/config/cemrl_config.h"
 #include "cemrl/train/cemrl_trainer.h"
-#include "cemrl/train/step_schedule.h"
+#include "cemrl/config/step_schedule.h"
 #include "tiny_config.h"
 
 namespace cemrl {

@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "cemrl/train/cemrl_config.h"
+#include "cemrl/config/cemrl_config.h"
 
 namespace cemrl {
 

@@ -1,4 +1,4 @@
-#include "cemrl/train/cemrl_config.h"
+#include "cemrl/config/cemrl_config.h"
 
 #include <cmath>
 #include <sstream>

@@ -1,4 +1,4 @@
-#include "cemrl/train/step_schedule.h"
+#include "cemrl/config/step_schedule.h"
 
 namespace cemrl {
 

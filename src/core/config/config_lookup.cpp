@@ -1,4 +1,4 @@
-#include "cemrl/train/config_lookup.h"
+#include "cemrl/config/config_lookup.h"
 
 #include <algorithm>
 #include <filesystem>

@@ -9,7 +9,7 @@
 #include "cemrl/model/decoder.h"
 #include "cemrl/model/gmm_encoder.h"
 #include "cemrl/model/sac.h"
-#include "cemrl/train/step_schedule.h"
+#include "cemrl/config/step_schedule.h"
 #include "cemrl/train/latent_ablation.h"
 #include "cemrl/train/reconstruction_trainer.h"
 

@@ -6,8 +6,8 @@
 #include <gtest/gtest.h>
 
 #include "cemrl/env/env_config.h"
-#include "cemrl/train/cemrl_config.h"
-#include "cemrl/train/config_lookup.h"
+#include "cemrl/config/cemrl_config.h"
+#include "cemrl/config/config_lookup.h"
 
 namespace {
 
