@@ -5,13 +5,13 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "cemrl/env/env_config.h"
-#include "cemrl/model/decoder.h"
-#include "cemrl/model/gmm_encoder.h"
-#include "cemrl/model/sac.h"
+#include "cemrl/config/decoder_config.h"
+#include "cemrl/config/encoder_config.h"
+#include "cemrl/config/latent_ablation_config.h"
+#include "cemrl/config/reconstruction_config.h"
+#include "cemrl/config/sac_config.h"
 #include "cemrl/config/step_schedule.h"
-#include "cemrl/train/latent_ablation.h"
-#include "cemrl/train/reconstruction_trainer.h"
+#include "cemrl/env/env_config.h"
 
 namespace cemrl {
 

@@ -3,19 +3,11 @@
 #include <random>
 #include <vector>
 
+#include "cemrl/config/decoder_config.h"
 #include "cemrl/nn/mlp.h"
 #include "cemrl/nn/task_pair.h"
 
 namespace cemrl {
-
-struct DecoderConfig {
-  int obs_dim = 20;
-  int action_dim = 6;
-  int latent_dim = 1;
-  int state_dims = 20;  // leading (normalised) next-observation dims to predict
-  std::vector<int> hidden = {200, 200};
-  int threads = 1;  // 2: the two MLPs side by side (the same result)
-};
 
 // The MDP decoder (paper Sec. 5.5): two independent MLPs on [s, a, z], one for the
 // first state_dims dims of the next state, one for the reward. Only z needs an input

@@ -3,6 +3,7 @@
 #include <random>
 #include <vector>
 
+#include "cemrl/config/encoder_config.h"
 #include "cemrl/nn/gaussian_fusion.h"
 #include "cemrl/nn/linear.h"
 #include "cemrl/nn/mlp.h"
@@ -12,19 +13,6 @@
 #include "cemrl/nn/task_pair.h"
 
 namespace cemrl {
-
-struct EncoderConfig {
-  int input_dim = 47;                    // [s, a, r, s'] of one context transition
-  std::vector<int> hidden = {200, 200, 200};
-  int num_classes = 1;                   // K base tasks
-  int latent_dim = 1;                    // D
-  int context_length = 10;               // T
-  bool learned_prior = false;            // false: p(z|k) = N(k, prior_std^2)
-  double prior_std = 0.5;
-  double variance_floor = 1e-7;
-  // Threads of a large forward/backward (training, relabelling): 1 or 2, the same result.
-  int threads = 1;
-};
 
 // The Gaussian-mixture task encoder (paper Sec. 5.4). Every context transition n
 // goes through one shared MLP whose output holds the class logits (K), the means (K*D)

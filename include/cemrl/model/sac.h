@@ -9,6 +9,7 @@
 
 #include <memory>
 
+#include "cemrl/config/sac_config.h"
 #include "cemrl/nn/adam.h"
 #include "cemrl/nn/mlp.h"
 #include "cemrl/nn/param.h"
@@ -17,29 +18,6 @@
 #include "cemrl/nn/types.h"
 
 namespace cemrl {
-
-struct SacConfig {
-  nn::Index obs_dim = 0;
-  nn::Index latent_dim = 0;  // z; may be 0 (plain SAC)
-  nn::Index action_dim = 0;
-  std::vector<nn::Index> hidden_sizes = {300, 300, 300};  // policy and both critics
-  double policy_lr = 3e-4;
-  double q_lr = 3e-4;
-  double alpha_lr = 3e-4;
-  double gamma = 0.99;
-  double tau = 5e-3;
-  std::optional<double> target_entropy;  // unset: -action_dim (initialTargetEntropy)
-  double initial_log_alpha = 0.0;
-  std::uint64_t seed = 0;  // network initialisation
-  // Threads of update(): 2 runs the two critics' work side by side (nn::TaskPair); the
-  // result is the same to the bit as with 1.
-  int threads = 1;
-
-  // The target the temperature starts from: target_entropy, else -action_dim.
-  double initialTargetEntropy() const {
-    return target_entropy.value_or(-static_cast<double>(action_dim));
-  }
-};
 
 // One minibatch, one column per sample. not_done = 1 - done, where a time-limit
 // truncation is NOT done (keep 1 there: the state after it still has a value).
