@@ -38,7 +38,7 @@ log() { printf '[fuzz] %s\n' "$*" >&2; }
 # crash. Paths relative to the repository.
 readers="src/core/io/checkpoint.cpp src/core/io/crc32.cpp src/core/io/config_reader.cpp
   src/core/config/cemrl_config.cpp src/core/config/latent_ablation_config.cpp
-  src/core/train/latent_ablation.cpp src/core/env/env_config.cpp
+  src/core/model/latent_ablation.cpp src/core/env/env_config.cpp
   src/core/env/task.cpp
   src/core/model/cemrl_model.cpp src/core/data/replay_buffer.cpp src/core/data/normalizer.cpp
   src/core/nn/adam.cpp src/core/model/task_inference.cpp src/core/data/context_window.cpp

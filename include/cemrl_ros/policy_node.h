@@ -68,7 +68,7 @@
 #include <urdf/model.h>
 
 #include "cemrl/model/cemrl_model.h"
-#include "cemrl/train/latent_ablation.h"
+#include "cemrl/model/latent_ablation.h"
 #include "cemrl_ros/Action.h"
 #include "cemrl_ros/TaskBelief.h"
 #include "cemrl_ros/Transition.h"

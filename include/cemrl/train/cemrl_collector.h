@@ -4,7 +4,7 @@
 
 #include "cemrl/model/task_inference.h"
 #include "cemrl/train/collector.h"
-#include "cemrl/train/latent_ablation.h"
+#include "cemrl/model/latent_ablation.h"
 
 namespace cemrl {
 

@@ -12,7 +12,7 @@
 #include "cemrl/config/cemrl_config.h"
 #include "cemrl/train/collector.h"
 #include "cemrl/train/epoch_log.h"
-#include "cemrl/train/latent_ablation.h"
+#include "cemrl/model/latent_ablation.h"
 #include "cemrl/train/pearl_context.h"
 #include "cemrl/train/progress_csv.h"
 #include "cemrl/train/reconstruction_trainer.h"

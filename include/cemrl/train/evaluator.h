@@ -6,7 +6,7 @@
 #include "cemrl/env/environment.h"
 #include "cemrl/model/cemrl_model.h"
 #include "cemrl/model/task_inference.h"
-#include "cemrl/train/latent_ablation.h"
+#include "cemrl/model/latent_ablation.h"
 
 namespace cemrl {
 

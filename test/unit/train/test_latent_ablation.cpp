@@ -8,7 +8,7 @@
 
 #include "cemrl/train/cemrl_trainer.h"
 #include "cemrl/train/evaluator.h"
-#include "cemrl/train/latent_ablation.h"
+#include "cemrl/model/latent_ablation.h"
 #include "tiny_config.h"
 
 namespace cemrl {

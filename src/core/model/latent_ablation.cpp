@@ -1,4 +1,4 @@
-#include "cemrl/train/latent_ablation.h"
+#include "cemrl/model/latent_ablation.h"
 
 #include <sstream>
 #include <stdexcept>
