@@ -4,7 +4,7 @@
 #include <cmath>
 #include <utility>
 
-#include "cemrl/env/environment.h"
+#include "cemrl/env/env_spec.h"
 #include "cemrl/model/task_inference.h"
 
 namespace cemrl_ros {
@@ -118,8 +118,7 @@ void PolicyNode::install(std::unique_ptr<cemrl::CemrlModel> model, const std::st
   std::vector<double> limits;
   if (urdf_) {
     try {
-      const cemrl::Environment env(config.env);
-      names = env.robot().actuatedJoints();
+      names = cemrl::EnvSpec::fromConfig(config.env).actuated_joints;
       for (const std::string& name : names) {
         const auto joint = urdf_->getJoint(name);
         if (!joint || !joint->limits || !(joint->limits->effort > 0)) {

@@ -12,7 +12,7 @@ namespace cemrl {
 // config sets with healthy_z_range.
 class Ant : public Robot {
  public:
-  explicit Ant(const MujocoSim& sim);
+  explicit Ant(const MujocoModel& model);
 
   std::string name() const override { return "ant"; }
   int observationDim() const override;

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "cemrl/env/env_config.h"
+#include "cemrl/env/env_spec.h"
 #include "cemrl/env/mujoco_sim.h"
 #include "cemrl/env/robot.h"
 #include "cemrl/env/task_reward.h"
@@ -30,6 +31,9 @@ class Environment {
   explicit Environment(const EnvConfig& config);
 
   const EnvConfig& config() const { return config_; }
+  // Dimensions, joint names and limits: what EnvSpec::fromConfig gives without building
+  // an environment.
+  const EnvSpec& spec() const { return spec_; }
   // The robot's observation, less the forward position when the config says so.
   int observationDim() const { return static_cast<int>(observation_.size()); }
   int actionDim() const { return sim_.model()->nu; }
@@ -86,6 +90,7 @@ class Environment {
   EnvConfig config_;
   MujocoSim sim_;
   std::unique_ptr<Robot> robot_;
+  EnvSpec spec_;
   TaskSet task_set_;
   TaskTrigger trigger_;
   TaskSplit split_ = TaskSplit::Train;

@@ -8,7 +8,7 @@ namespace cemrl {
 // qpos without rootx (8), torso position (3), qvel (9): 20 values.
 class HalfCheetah : public PlanarRobot {
  public:
-  explicit HalfCheetah(const MujocoSim& sim);
+  explicit HalfCheetah(const MujocoModel& model);
 
   std::string name() const override { return "half_cheetah"; }
 };

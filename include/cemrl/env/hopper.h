@@ -14,7 +14,7 @@ namespace cemrl {
 // replaced.
 class Hopper : public PlanarRobot {
  public:
-  explicit Hopper(const MujocoSim& sim);
+  explicit Hopper(const MujocoModel& model);
 
   std::string name() const override { return "hopper"; }
 

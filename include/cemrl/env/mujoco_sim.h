@@ -4,10 +4,12 @@
 
 #include <mujoco/mujoco.h>
 
+#include "cemrl/env/mujoco_model.h"
+
 namespace cemrl {
 
-// Owns one MuJoCo model and its data. Lookups by name throw std::invalid_argument
-// naming the missing element, so a model that does not fit the robot code fails loudly.
+// Owns one MuJoCo model and its data: the simulation. The name lookups are the model's
+// (MujocoModel), which the robot classes are built from.
 class MujocoSim {
  public:
   // Throws std::runtime_error with MuJoCo's message when the file cannot be loaded.
@@ -16,14 +18,15 @@ class MujocoSim {
   MujocoSim(const MujocoSim&) = delete;
   MujocoSim& operator=(const MujocoSim&) = delete;
 
-  const mjModel* model() const { return model_; }
+  const mjModel* model() const { return model_.get(); }
+  const MujocoModel& mujocoModel() const { return model_; }
   mjData* data() { return data_; }
   const mjData* data() const { return data_; }
 
-  int jointId(const std::string& name) const;
-  int bodyId(const std::string& name) const;
-  int qposAddress(const std::string& joint) const;
-  int dofAddress(const std::string& joint) const;
+  int jointId(const std::string& name) const { return model_.jointId(name); }
+  int bodyId(const std::string& name) const { return model_.bodyId(name); }
+  int qposAddress(const std::string& joint) const { return model_.qposAddress(joint); }
+  int dofAddress(const std::string& joint) const { return model_.dofAddress(joint); }
 
   // Back to the model's reference configuration, warnings cleared.
   void resetData();
@@ -32,12 +35,12 @@ class MujocoSim {
   // (MuJoCo then resets its state on its own) or qpos/qvel are no longer finite.
   bool step(int n);
   bool stateFinite() const;
-  double timestep() const { return model_->opt.timestep; }
+  double timestep() const { return model()->opt.timestep; }
 
  private:
   int warningCount() const;
 
-  mjModel* model_ = nullptr;
+  MujocoModel model_;
   mjData* data_ = nullptr;
 };
 

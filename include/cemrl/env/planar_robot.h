@@ -23,7 +23,8 @@ class PlanarRobot : public Robot {
  protected:
   // joints: rootx, rootz, rooty, then the actuated joints in actuator order. Throws
   // std::invalid_argument (naming `robot`) when the model's actuators differ.
-  PlanarRobot(const MujocoSim& sim, const std::string& robot, const std::vector<std::string>& joints);
+  PlanarRobot(const MujocoModel& model, const std::string& robot,
+              const std::vector<std::string>& joints);
 
   int rootx_qpos_ = 0;
   int rootz_qpos_ = 0;  // torso height

@@ -50,7 +50,7 @@ class Robot {
 
 // Throws std::invalid_argument for unknown names (known: half_cheetah, walker2d,
 // hopper, ant).
-std::unique_ptr<Robot> makeRobot(const std::string& name, const MujocoSim& sim);
+std::unique_ptr<Robot> makeRobot(const std::string& name, const MujocoModel& model);
 
 // The contact cost's sum (docs/training.md, Environments: the ant): over all bodies and the six
 // components of MuJoCo's cfrc_ext (external force on the body, com-based), each
@@ -62,7 +62,7 @@ double clippedContactForceSquares(MujocoSim& sim);
 
 // Checks, for a robot's constructor, that the model's actuators drive `joints` in
 // that order; throws std::invalid_argument naming the robot otherwise.
-void checkActuators(const MujocoSim& sim, const std::string& robot,
+void checkActuators(const MujocoModel& model, const std::string& robot,
                     const std::vector<std::string>& joints);
 
 }  // namespace cemrl

@@ -10,7 +10,7 @@ namespace cemrl {
 // |qpos[rooty]| < 1 (model_facts.md); the z range can be replaced.
 class Walker2d : public PlanarRobot {
  public:
-  explicit Walker2d(const MujocoSim& sim);
+  explicit Walker2d(const MujocoModel& model);
 
   std::string name() const override { return "walker2d"; }
 

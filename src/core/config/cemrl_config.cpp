@@ -5,7 +5,7 @@
 #include <stdexcept>
 
 #include "cemrl/data/transition_features.h"
-#include "cemrl/env/environment.h"
+#include "cemrl/env/env_spec.h"
 #include "cemrl/io/config_reader.h"
 
 namespace cemrl {
@@ -88,9 +88,10 @@ CemrlConfig CemrlConfig::fromYaml(const YAML::Node& root) {
   CemrlConfig c;
   ConfigReader top(root, "root");
   c.env = EnvConfig::fromYaml(top.child("env"));
-  // Dimensions come from the robot model itself.
-  const Environment probe(c.env);
-  const int obs = probe.observationDim(), act = probe.actionDim();
+  // Dimensions come from the robot model itself, read without building a simulation;
+  // EnvSpec also rejects a robot, model and env section that do not fit together.
+  const EnvSpec spec = EnvSpec::fromConfig(c.env);
+  const int obs = spec.observation_dim, act = spec.action_dim;
 
   ConfigReader enc(top.child("encoder"), "encoder");
   c.encoder.hidden = widths(enc, "hidden", c.encoder.hidden);

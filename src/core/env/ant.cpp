@@ -10,9 +10,9 @@ const std::vector<std::string> kActuated = {"hip_1", "ankle_1", "hip_2", "ankle_
                                             "hip_3", "ankle_3", "hip_4", "ankle_4"};
 }
 
-Ant::Ant(const MujocoSim& sim) : actuated_(kActuated) {
-  const mjModel* m = sim.model();
-  const int root = sim.jointId("root");
+Ant::Ant(const MujocoModel& model) : actuated_(kActuated) {
+  const mjModel* m = model.get();
+  const int root = model.jointId("root");
   if (m->jnt_type[root] != mjJNT_FREE) {
     throw std::invalid_argument("ant model: joint 'root' must be a free joint");
   }
@@ -24,11 +24,11 @@ Ant::Ant(const MujocoSim& sim) : actuated_(kActuated) {
   }
   root_qpos_ = m->jnt_qposadr[root];
   root_dof_ = m->jnt_dofadr[root];
-  torso_body_ = sim.bodyId("torso");
+  torso_body_ = model.bodyId("torso");
   if (m->jnt_bodyid[root] != torso_body_) {
     throw std::invalid_argument("ant model: the free joint 'root' must move the torso");
   }
-  checkActuators(sim, name(), actuated_);
+  checkActuators(model, name(), actuated_);
 }
 
 int Ant::observationDim() const { return 13 + 14 + 3; }

@@ -9,19 +9,16 @@ namespace cemrl {
 Environment::Environment(const EnvConfig& config)
     : config_((config.validate(), config)),
       sim_(config.resolvedModelFile()),
-      robot_(makeRobot(config.robot, sim_)),
+      robot_(makeRobot(config.robot, sim_.mujocoModel())),
       task_set_(config.tasks),
       trigger_(config.trigger),
       dt_(config.frame_skip * sim_.timestep()) {
   const mjModel* m = sim_.model();
+  // The checks that robot, model and config fit together live in EnvSpec, which the
+  // config check runs without building an environment.
+  spec_ = EnvSpec::of(config, sim_.mujocoModel(), *robot_);
   robot_observation_.resize(robot_->observationDim());
-  if (!config.observe_forward_position) {
-    dropped_ = robot_->forwardPositionIndex();
-    if (dropped_ < 0) {
-      throw std::invalid_argument("env.observe_forward_position: false: robot '" + config.robot +
-                                  "' has no forward position in its observation");
-    }
-  }
+  if (!config.observe_forward_position) dropped_ = robot_->forwardPositionIndex();
   observation_.resize(robot_->observationDim() - (dropped_ >= 0 ? 1 : 0));
   ctrl_low_.resize(m->nu);
   ctrl_high_.resize(m->nu);
@@ -34,14 +31,8 @@ Environment::Environment(const EnvConfig& config)
     robot_->setHealthyZRange(config.healthy_z_range[0], config.healthy_z_range[1]);
   }
   if (config.tasks.includes(TaskFamily::Rollover) || config.tasks.includes(TaskFamily::StandUp)) {
-    try {
-      rooty_qpos_ = sim_.qposAddress("rooty");
-      rootz_qpos_ = sim_.qposAddress("rootz");
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument("config env.tasks: rollover and stand_up need a planar "
-                                  "robot with root joints rooty and rootz; robot '" +
-                                  config.robot + "': " + e.what());
-    }
+    rooty_qpos_ = sim_.qposAddress("rooty");
+    rootz_qpos_ = sim_.qposAddress("rootz");
   }
   transition_.state = Eigen::VectorXd::Zero(observationDim());
   transition_.next_state = Eigen::VectorXd::Zero(observationDim());

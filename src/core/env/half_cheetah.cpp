@@ -2,8 +2,8 @@
 
 namespace cemrl {
 
-HalfCheetah::HalfCheetah(const MujocoSim& sim)
-    : PlanarRobot(sim, "half_cheetah",
+HalfCheetah::HalfCheetah(const MujocoModel& model)
+    : PlanarRobot(model, "half_cheetah",
                   {"rootx", "rootz", "rooty", "bthigh", "bshin", "bfoot", "fthigh", "fshin", "ffoot"}) {}
 
 }  // namespace cemrl

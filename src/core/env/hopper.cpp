@@ -9,7 +9,7 @@ const std::vector<std::string> kJoints = {"rootx",       "rootz",     "rooty",
                                           "thigh_joint", "leg_joint", "foot_joint"};
 }
 
-Hopper::Hopper(const MujocoSim& sim) : PlanarRobot(sim, "hopper", kJoints) {}
+Hopper::Hopper(const MujocoModel& model) : PlanarRobot(model, "hopper", kJoints) {}
 
 bool Hopper::healthy(const MujocoSim& sim) const {
   const mjModel* m = sim.model();

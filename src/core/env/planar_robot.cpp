@@ -2,18 +2,18 @@
 
 namespace cemrl {
 
-PlanarRobot::PlanarRobot(const MujocoSim& sim, const std::string& robot,
+PlanarRobot::PlanarRobot(const MujocoModel& model, const std::string& robot,
                          const std::vector<std::string>& joints)
     : actuated_(joints.begin() + 3, joints.end()) {
   for (const auto& joint : joints) {
-    if (joint != "rootx") observed_qpos_.push_back(sim.qposAddress(joint));
-    observed_qvel_.push_back(sim.dofAddress(joint));
+    if (joint != "rootx") observed_qpos_.push_back(model.qposAddress(joint));
+    observed_qvel_.push_back(model.dofAddress(joint));
   }
-  rootx_qpos_ = sim.qposAddress("rootx");
-  rootz_qpos_ = sim.qposAddress("rootz");
-  rooty_qpos_ = sim.qposAddress("rooty");
-  torso_body_ = sim.bodyId("torso");
-  checkActuators(sim, robot, actuated_);
+  rootx_qpos_ = model.qposAddress("rootx");
+  rootz_qpos_ = model.qposAddress("rootz");
+  rooty_qpos_ = model.qposAddress("rooty");
+  torso_body_ = model.bodyId("torso");
+  checkActuators(model, robot, actuated_);
 }
 
 int PlanarRobot::observationDim() const {

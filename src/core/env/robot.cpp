@@ -27,11 +27,11 @@ void Robot::checkZRange(const std::string& robot, double low, double high) {
 double Robot::healthyZLow() const { return -std::numeric_limits<double>::infinity(); }
 double Robot::healthyZHigh() const { return std::numeric_limits<double>::infinity(); }
 
-std::unique_ptr<Robot> makeRobot(const std::string& name, const MujocoSim& sim) {
-  if (name == "half_cheetah") return std::make_unique<HalfCheetah>(sim);
-  if (name == "walker2d") return std::make_unique<Walker2d>(sim);
-  if (name == "hopper") return std::make_unique<Hopper>(sim);
-  if (name == "ant") return std::make_unique<Ant>(sim);
+std::unique_ptr<Robot> makeRobot(const std::string& name, const MujocoModel& model) {
+  if (name == "half_cheetah") return std::make_unique<HalfCheetah>(model);
+  if (name == "walker2d") return std::make_unique<Walker2d>(model);
+  if (name == "hopper") return std::make_unique<Hopper>(model);
+  if (name == "ant") return std::make_unique<Ant>(model);
   throw std::invalid_argument("unknown robot '" + name +
                               "' (known: half_cheetah, walker2d, hopper, ant)");
 }
@@ -48,15 +48,15 @@ double clippedContactForceSquares(MujocoSim& sim) {
   return sum;
 }
 
-void checkActuators(const MujocoSim& sim, const std::string& robot,
+void checkActuators(const MujocoModel& model, const std::string& robot,
                     const std::vector<std::string>& joints) {
-  const mjModel* m = sim.model();
+  const mjModel* m = model.get();
   if (m->nu != static_cast<int>(joints.size())) {
     throw std::invalid_argument(robot + " model must have " + std::to_string(joints.size()) +
                                 " actuators, has " + std::to_string(m->nu));
   }
   for (int i = 0; i < m->nu; ++i) {
-    if (m->actuator_trntype[i] != mjTRN_JOINT || m->actuator_trnid[2 * i] != sim.jointId(joints[i])) {
+    if (m->actuator_trntype[i] != mjTRN_JOINT || m->actuator_trnid[2 * i] != model.jointId(joints[i])) {
       throw std::invalid_argument(robot + " actuator " + std::to_string(i) +
                                   " does not drive joint " + joints[i]);
     }

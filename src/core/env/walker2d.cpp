@@ -10,7 +10,7 @@ const std::vector<std::string> kJoints = {"rootx",           "rootz",           
                                           "thigh_left_joint", "leg_left_joint", "foot_left_joint"};
 }
 
-Walker2d::Walker2d(const MujocoSim& sim) : PlanarRobot(sim, "walker2d", kJoints) {}
+Walker2d::Walker2d(const MujocoModel& model) : PlanarRobot(model, "walker2d", kJoints) {}
 
 bool Walker2d::healthy(const MujocoSim& sim) const {
   const double z = sim.data()->qpos[rootz_qpos_];
