@@ -170,33 +170,28 @@ void SimNode::publish(const cemrl::Transition& t) {
   // lockstep at thousands of steps/s every one of them wakes robot_state_publisher, so
   // they can be thinned (the first step of an episode is always published).
   if (t.step % state_decimation_ != 0) return;
-  const mjModel* m = env_->sim().model();
-  const mjData* d = env_->sim().data();
   sensor_msgs::JointState js;
   js.header.stamp = stamp;
-  const auto& joints = env_->robot().actuatedJoints();
-  for (int i = 0; i < static_cast<int>(joints.size()); ++i) {
-    const int id = env_->sim().jointId(joints[i]);
-    js.name.push_back(joints[i]);
-    js.position.push_back(d->qpos[m->jnt_qposadr[id]]);
-    js.velocity.push_back(d->qvel[m->jnt_dofadr[id]]);
-    // Motor torque: normalised control times gear (N m).
-    js.effort.push_back(d->ctrl[i] * m->actuator_gear[6 * i]);
+  for (const cemrl::JointState& joint : env_->jointStates()) {
+    js.name.push_back(joint.name);
+    js.position.push_back(joint.position);
+    js.velocity.push_back(joint.velocity);
+    js.effort.push_back(joint.effort);  // motor torque (N m)
   }
   joint_state_pub_.publish(js);
 
-  const int body = env_->sim().bodyId(env_->robot().baseBody());
+  const cemrl::BodyPose base = env_->basePose();
   geometry_msgs::TransformStamped tf;
   tf.header.stamp = stamp;
   tf.header.frame_id = world_frame_;
   tf.child_frame_id = base_frame_;
-  tf.transform.translation.x = d->xpos[3 * body];
-  tf.transform.translation.y = d->xpos[3 * body + 1];
-  tf.transform.translation.z = d->xpos[3 * body + 2];
-  tf.transform.rotation.w = d->xquat[4 * body];
-  tf.transform.rotation.x = d->xquat[4 * body + 1];
-  tf.transform.rotation.y = d->xquat[4 * body + 2];
-  tf.transform.rotation.z = d->xquat[4 * body + 3];
+  tf.transform.translation.x = base.position[0];
+  tf.transform.translation.y = base.position[1];
+  tf.transform.translation.z = base.position[2];
+  tf.transform.rotation.w = base.orientation[0];
+  tf.transform.rotation.x = base.orientation[1];
+  tf.transform.rotation.y = base.orientation[2];
+  tf.transform.rotation.z = base.orientation[3];
   tf_broadcaster_.sendTransform(tf);
 }
 

@@ -4,9 +4,12 @@
 #include <memory>
 #include <optional>
 #include <random>
+#include <vector>
 
+#include "cemrl/env/body_pose.h"
 #include "cemrl/env/env_config.h"
 #include "cemrl/env/env_spec.h"
+#include "cemrl/env/joint_state.h"
 #include "cemrl/env/mujoco_sim.h"
 #include "cemrl/env/robot.h"
 #include "cemrl/env/task_reward.h"
@@ -76,7 +79,12 @@ class Environment {
   // Simulated time of the last transition; never goes backwards, resets included.
   double time() const { return clock_; }
 
-  // Direct access for publishing joint states and for tests that inject faults.
+  // The actuated joints' states now, in actuator order (robot().actuatedJoints()): what
+  // a driver of the real robot would publish as joint_states.
+  std::vector<JointState> jointStates() const;
+  // The world pose of the robot's base body (robot().baseBody()): the tf world -> base.
+  BodyPose basePose() const;
+  // Direct access for tests that inject faults.
   MujocoSim& sim() { return sim_; }
   const MujocoSim& sim() const { return sim_; }
 

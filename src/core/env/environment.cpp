@@ -40,6 +40,31 @@ Environment::Environment(const EnvConfig& config)
   task_ = task_set_.tasks(TaskSplit::Train).front();
 }
 
+std::vector<JointState> Environment::jointStates() const {
+  const mjModel* m = sim_.model();
+  const mjData* d = sim_.data();
+  const std::vector<std::string>& joints = robot_->actuatedJoints();
+  std::vector<JointState> states(joints.size());
+  for (size_t i = 0; i < joints.size(); ++i) {
+    const int id = sim_.jointId(joints[i]);
+    states[i].name = joints[i];
+    states[i].position = d->qpos[m->jnt_qposadr[id]];
+    states[i].velocity = d->qvel[m->jnt_dofadr[id]];
+    // Actuator i drives joint i (checked when the robot was built).
+    states[i].effort = d->ctrl[i] * m->actuator_gear[6 * i];
+  }
+  return states;
+}
+
+BodyPose Environment::basePose() const {
+  const mjData* d = sim_.data();
+  const int body = sim_.bodyId(robot_->baseBody());
+  BodyPose pose;
+  for (int k = 0; k < 3; ++k) pose.position[k] = d->xpos[3 * body + k];
+  for (int k = 0; k < 4; ++k) pose.orientation[k] = d->xquat[4 * body + k];
+  return pose;
+}
+
 void Environment::checkTaskFits(const Task& task) const {
   validateTask(task);
   if (!config_.tasks.includes(task.family)) {
