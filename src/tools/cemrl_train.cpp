@@ -11,7 +11,7 @@
 
 #include "cemrl/nn/gemm_bf16.h"
 #include "cemrl/train/cemrl_trainer.h"
-#include "cemrl/train/config_lookup.h"
+#include "cemrl/config/config_lookup.h"
 
 namespace {
 

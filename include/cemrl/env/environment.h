@@ -4,8 +4,12 @@
 #include <memory>
 #include <optional>
 #include <random>
+#include <vector>
 
+#include "cemrl/env/body_pose.h"
 #include "cemrl/env/env_config.h"
+#include "cemrl/env/env_spec.h"
+#include "cemrl/env/joint_state.h"
 #include "cemrl/env/mujoco_sim.h"
 #include "cemrl/env/robot.h"
 #include "cemrl/env/task_reward.h"
@@ -30,6 +34,9 @@ class Environment {
   explicit Environment(const EnvConfig& config);
 
   const EnvConfig& config() const { return config_; }
+  // Dimensions, joint names and limits: what EnvSpec::fromConfig gives without building
+  // an environment.
+  const EnvSpec& spec() const { return spec_; }
   // The robot's observation, less the forward position when the config says so.
   int observationDim() const { return static_cast<int>(observation_.size()); }
   int actionDim() const { return sim_.model()->nu; }
@@ -72,7 +79,12 @@ class Environment {
   // Simulated time of the last transition; never goes backwards, resets included.
   double time() const { return clock_; }
 
-  // Direct access for publishing joint states and for tests that inject faults.
+  // The actuated joints' states now, in actuator order (robot().actuatedJoints()): what
+  // a driver of the real robot would publish as joint_states.
+  std::vector<JointState> jointStates() const;
+  // The world pose of the robot's base body (robot().baseBody()): the tf world -> base.
+  BodyPose basePose() const;
+  // Direct access for tests that inject faults.
   MujocoSim& sim() { return sim_; }
   const MujocoSim& sim() const { return sim_; }
 
@@ -86,6 +98,7 @@ class Environment {
   EnvConfig config_;
   MujocoSim sim_;
   std::unique_ptr<Robot> robot_;
+  EnvSpec spec_;
   TaskSet task_set_;
   TaskTrigger trigger_;
   TaskSplit split_ = TaskSplit::Train;

@@ -11,8 +11,8 @@
 #include "cemrl/io/checkpoint.h"
 #include "cemrl/model/cemrl_model.h"
 #include "cemrl/train/cemrl_collector.h"
-#include "cemrl/train/cemrl_config.h"
-#include "cemrl/train/latent_ablation.h"
+#include "cemrl/config/cemrl_config.h"
+#include "cemrl/model/latent_ablation.h"
 
 namespace cemrl {
 
