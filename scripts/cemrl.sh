@@ -82,7 +82,8 @@ run_tests() {
   summary=$(catkin_test_results --verbose "$ws/build/test_results" 2>&1) || rc=1
   # Its per-file lines, not its Summary: that one counts each gtest case twice and
   # counts skipped cases in its total.
-  printf '%s\n' "$summary" | grep -v '^Summary:' | tail -n 80
+  # (grep finds nothing when every file passed: with pipefail that must not end the run.)
+  printf '%s\n' "$summary" | { grep -v '^Summary:' || true; } | tail -n 80
   # "tests: N passed, M failed, K skipped", counted per test case from the XML files;
   # skipped (DISABLED_, GTEST_SKIP) never count as passed.
   local counted=0
