@@ -146,7 +146,10 @@ trap stop_launch EXIT
 run_graph() {
   local name=$1 logf=$tmp/$2.log
   shift 2
-  setsid roslaunch -p "$port" "$@" >"$logf" 2>&1 &
+  # Line-buffered through stdbuf's environment, which the nodes inherit: a nodelet
+  # manager's stdout into a file is block-buffered, and its "loaded checkpoint" line was
+  # lost when the launch was stopped.
+  setsid stdbuf -oL -eL roslaunch -p "$port" "$@" >"$logf" 2>&1 &
   launch_pid=$!
   local counted rc=0
   counted=$(timeout 90 /usr/bin/python3 "$tmp/count.py" "$ticks" "$launch_pid" \
