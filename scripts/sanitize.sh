@@ -166,7 +166,8 @@ run_tests() {
   summary=$(catkin_test_results --verbose "$ws/build/test_results" 2>&1) || rc=1
   # Its per-file lines; the counts per test case from the XML (its Summary counts each
   # gtest case twice), skipped never as passed.
-  printf '%s\n' "$summary" | grep -v '^Summary:' | tail -n 40
+  # (grep finds nothing when every file passed: with pipefail that must not end the run.)
+  printf '%s\n' "$summary" | { grep -v '^Summary:' || true; } | tail -n 40
   if [ -z "$(find "$ws/build/test_results" -name '*.xml' 2>/dev/null)" ]; then
     log "no test results found"; tail -n 80 "$ws/test.log"; exit 1
   fi
