@@ -26,6 +26,7 @@
 
 #include "cemrl/nn/gemm.h"
 #include "cemrl/nn/gemm_bf16.h"
+#include "bf16_peak.h"
 #include "cemrl/nn/random.h"
 #include "cemrl/nn/sgemm_blocked.h"
 
@@ -108,27 +109,6 @@ __attribute__((noinline, target("avx512f"))) double fp32PeakGflops() {
   return best;
 }
 
-__attribute__((noinline, target("avx512bf16,avx512f,avx512bw,avx512vl"))) double
-bf16PeakGflops() {
-  __m512 acc[24];
-  for (int i = 0; i < 24; ++i) acc[i] = _mm512_set1_ps(0.001f * i);
-  const __m512bh a = _mm512_cvtne2ps_pbh(_mm512_set1_ps(0.5f), _mm512_set1_ps(0.25f));
-  const __m512bh b = _mm512_cvtne2ps_pbh(_mm512_set1_ps(1e-4f), _mm512_set1_ps(2e-4f));
-  double best = 0.0;
-  for (int t = 0; t < kTrials; ++t) {
-    const auto start = Clock::now();
-    for (long it = 0; it < kIterations; ++it) {
-#pragma GCC unroll 24
-      for (int i = 0; i < 24; ++i) acc[i] = _mm512_dpbf16_ps(acc[i], a, b);
-    }
-    // 16 lanes x 2 multiply-adds x 2 FLOP per instruction.
-    best = std::max(best, kIterations * 24.0 * 16 * 2 * 2 / secondsSince(start) * 1e-9);
-  }
-  float sink = 0.0f;
-  for (int i = 0; i < 24; ++i) sink += _mm512_cvtss_f32(acc[i]);
-  if (sink == -1.0f) std::printf(" ");
-  return best;
-}
 #endif
 
 struct Shape {
@@ -270,7 +250,7 @@ int main(int argc, char** argv) {
                 ghz, fp32, fp32 / ghz);
   }
   if (cemrl::nn::haveBf16Hardware()) {
-    const double measured = bf16PeakGflops();
+    const double measured = cemrl_bench::bf16PeakGflops();
     // Assumption: two 512-bit vdpbf16ps a cycle, Zen 5's two 512-bit FMA pipes (the same
     // two that give the fp32 loop 64 FLOP a cycle), each 16 lanes x 2 bf16 multiply-adds =
     // 64 FLOP. Other cores may issue fewer; the register loop says what this one does.

@@ -38,6 +38,7 @@
 #include "cemrl/model/task_inference.h"
 #include "cemrl/nn/adam.h"
 #include "cemrl/nn/gemm_bf16.h"
+#include "bf16_peak.h"
 #include "cemrl/nn/param.h"
 #include "cemrl/nn/random.h"
 #include "cemrl/nn/sgemm_blocked.h"
@@ -109,38 +110,6 @@ __attribute__((noinline)) double measuredPeakGflops() {
 #endif
 }
 
-#if defined(__GNUC__) && defined(__x86_64__)
-// One core's bf16 dot-product peak, by gemm_bf16_bench's method (so that the two benches'
-// shares of peak agree): a register-only loop of 24 independent vdpbf16ps, the best of
-// 300 short trials (a few ms each: on a shared machine a long run is preempted and reads
-// low). Only called where haveBf16Hardware(); built for the instruction by attribute, so
-// the rest of the bench needs no -m flag.
-__attribute__((noinline, target("avx512bf16,avx512f,avx512bw,avx512vl"))) double
-measuredBf16PeakGflops() {
-  constexpr int kTrials = 300;
-  constexpr long kIterations = 100000;
-  __m512 acc[24];
-  for (int i = 0; i < 24; ++i) acc[i] = _mm512_set1_ps(0.001f * i);
-  const __m512bh a = _mm512_cvtne2ps_pbh(_mm512_set1_ps(0.5f), _mm512_set1_ps(0.25f));
-  const __m512bh b = _mm512_cvtne2ps_pbh(_mm512_set1_ps(1e-4f), _mm512_set1_ps(2e-4f));
-  double best = 0.0;
-  for (int t = 0; t < kTrials; ++t) {
-    const auto start = Clock::now();
-    for (long it = 0; it < kIterations; ++it) {
-#pragma GCC unroll 24
-      for (int i = 0; i < 24; ++i) acc[i] = _mm512_dpbf16_ps(acc[i], a, b);
-    }
-    const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
-    // 16 lanes x 2 multiply-adds x 2 FLOP per instruction.
-    best = std::max(best, kIterations * 24.0 * 16 * 2 * 2 / seconds * 1e-9);
-  }
-  float sink = 0.0f;
-  for (int i = 0; i < 24; ++i) sink += _mm512_cvtss_f32(acc[i]);
-  if (sink == -1.0f) std::printf(" ");
-  return best;
-}
-#define CEMRL_HAVE_BF16_PEAK 1
-#endif
 
 double msSince(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
@@ -499,7 +468,7 @@ int main(int argc, char** argv) {
   std::printf("SETTING peak_gflops_per_core %.1f\n", peak);
 #if defined(CEMRL_HAVE_BF16_PEAK)
   if (bf16 && cemrl::nn::haveBf16Hardware()) {
-    const double bf16_peak = measuredBf16PeakGflops();
+    const double bf16_peak = cemrl_bench::bf16PeakGflops();
     std::printf("measured vdpbf16ps peak of one core (best of 300 short register loops, "
                 "gemm_bf16_bench's method): %.1f GFLOP/s\n",
                 bf16_peak);
