@@ -13,6 +13,10 @@ Through the rosdep source shipped in REPO/rosdep/ (cemrl_ros.yaml, docs/packagin
      on the machine;
   4. every package of scripts/debian_packages.txt is installed by some key (directly or
      as a dependency of a package a key maps to), unless EXCEPTIONS below says why not;
+     and the converse: every package a key maps to is named in scripts/debian_packages.txt
+     or pulled in by a package it names (else the quick start, which installs the list,
+     lacks what rosdep would install: it passes only where the package is there by
+     accident, as libgmock-dev was on the build machines);
   5. unless --no-rosdep or rosdep is not installed: the real rosdep, with the shipped
      source as its only one (a temporary ROS_HOME and ROSDEP_SOURCE_PATH, the shipped
      empty rosdistro index, no network), resolves every key and `rosdep check` finds
@@ -323,6 +327,13 @@ def main(argv):
         problems.append(f"{package} (scripts/debian_packages.txt): no package.xml key "
                         "installs it; declare the key that needs it or add it to EXCEPTIONS "
                         "in scripts/check_rosdep.py with the reason")
+    listed = closure(wanted, deps, provides)
+    for key, packages in sorted(mapped.items()):
+        for package in packages:
+            if package in deps and package not in listed:
+                problems.append(f"key '{key}': maps to {package}, which "
+                                "scripts/debian_packages.txt neither names nor pulls in "
+                                f"(a minimal root would lack it; add {package} to the list)")
     for package in sorted(set(EXCEPTIONS) - set(wanted)):
         # Not a failure either: an exception may be written before the list gets the
         # package (python3-rosdep2, for the real-rosdep half of this check).
