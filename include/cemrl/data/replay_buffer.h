@@ -56,6 +56,10 @@ class ReplayBuffer {
   // (T x B) is 1 for real entries, 0 for padding (whose features are zero).
   void gatherContexts(const std::vector<int>& slots, int T, Eigen::MatrixXf& features,
                       Eigen::MatrixXf& mask) const;
+  // The slot of the transition just before `slot` in its episode, or -1 where there is
+  // none (the episode's first step, a dropped step, an overwritten predecessor): the
+  // links gatherContexts follows, for walking a window's slots without its features.
+  int previousSlot(int slot) const { return previousLink(slot); }
   // Features of the slots themselves (featureDim x B).
   void gatherFeatures(const std::vector<int>& slots, Eigen::MatrixXf& features) const;
 

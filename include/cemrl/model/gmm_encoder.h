@@ -41,17 +41,27 @@ class GmmEncoder {
 
   void forward(const nn::ConstRef<Scalar>& contexts, const nn::ConstRef<Scalar>& mask);
 
-  // The per-tick path in two parts (TaskInference). A transition's factor depends on that
-  // transition alone, so a tick need only encode its new transition: encodeHidden runs
-  // the shared MLP's hidden layers (all but its output layer) on some context columns
-  // into `hidden` (lastHiddenWidth() x columns), each column with the bits it has inside
-  // a forward() of `window_columns` columns (nn::gemmColumnsAsIn); forwardFromHidden then
-  // gives forward()'s outputs from the hidden features of whole windows (the output layer
-  // and the fusion), the same as forward() on their contexts. Inference only: backward()
-  // refuses to follow it.
+  // The per-tick path in two parts (TaskInference), and relabelling's (Relabeler). A
+  // transition's factor depends on that transition alone, so a tick need only encode its
+  // new transition, and relabelling each stored transition once: encodeHidden runs the
+  // shared MLP's hidden layers (all but its output layer) on some context columns into
+  // `hidden` (lastHiddenWidth() x columns), each column with the bits it has inside a
+  // forward() of `window_columns` columns where encodesColumnsExactly(window_columns) says
+  // so (nn::gemmColumnsAsIn), else equal to rounding; forwardFromHidden then gives
+  // forward()'s outputs from the hidden features of whole windows (the output layer and
+  // the fusion), the same as forward() on their contexts: from kSplitColumns columns on
+  // its output layer runs on forward()'s two halves, because the head's product (under
+  // the float kernel's rows: Eigen's) rounds the columns past its last full 4-column
+  // panel apart from the others. Both split at kSplitColumns like forward(), the second
+  // half on the replica, side by side with threads = 2. Inference only: backward()
+  // refuses to follow them.
   void encodeHidden(const nn::ConstRef<Scalar>& contexts, Eigen::Index window_columns,
                     Mat& hidden);
   void forwardFromHidden(const nn::ConstRef<Scalar>& hidden, const nn::ConstRef<Scalar>& mask);
+  // Whether encodeHidden gives every column exactly the bits of a forward() on
+  // `window_columns` columns, on this thread's gemmPrecision(): every hidden product runs
+  // on a kernel whose columns do not depend on the others (nn::gemmColumnsExact).
+  bool encodesColumnsExactly(Eigen::Index window_columns) const;
   Eigen::Index lastHiddenWidth() const { return mlp_.layers().back().inFeatures(); }
 
   // Gradients of a loss w.r.t. the three outputs; accumulates parameter gradients.
@@ -82,6 +92,12 @@ class GmmEncoder {
 
  private:
   void computePrior();
+  // First column of the second half of a product of `columns` columns; 0: not split.
+  static Eigen::Index splitOf(Eigen::Index columns) {
+    return columns >= kSplitColumns ? columns / 2 : 0;
+  }
+  // The replica's layers [first, last) get the MLP's weights.
+  void copyToReplica(std::size_t first, std::size_t last);
   void checkWindows(const char* what, const char* rows_name, Eigen::Index rows,
                     Eigen::Index expected_rows, Eigen::Index columns,
                     const nn::ConstRef<Scalar>& mask) const;
@@ -97,6 +113,8 @@ class GmmEncoder {
   Mat out_;                 // both halves' outputs side by side
   bool backward_ready_ = false;  // the last forward was forward(), not forwardFromHidden()
   Mat tick_hidden_[2];           // encodeHidden's layer outputs, alternating
+  Mat replica_hidden_[2];        // the same for the replica's half of a split encodeHidden
+  Mat half_hidden_[2];           // a split encodeHidden's halves before they are joined
   nn::Softmax<Scalar> softmax_;
   nn::SoftplusVariance<Scalar> variance_head_;
   nn::GaussianFusion<Scalar> fusion_;

@@ -30,4 +30,12 @@ template <typename Scalar>
 void gemmColumnsAsIn(Matrix<Scalar>& c, const ConstRef<Scalar>& a, const ConstRef<Scalar>& b,
                      Index reference_cols);
 
+// Whether gemmColumnsAsIn with an m x k `a` gives every column exactly (bit for bit) the
+// bits it has in gemm on reference_cols columns, on this thread's gemmPrecision(): true
+// where that product runs on our float kernel or on the bf16 one, false where it is
+// Eigen's (double, a head under the kernel's rows, no float kernel in the build), whose
+// columns are equal to rounding only. For callers that must keep a product's bits.
+template <typename Scalar>
+bool gemmColumnsExact(Index m, Index k, Index reference_cols);
+
 }  // namespace cemrl::nn

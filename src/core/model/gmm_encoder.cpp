@@ -15,6 +15,29 @@ std::vector<nn::Index> encoderWidths(const EncoderConfig& c) {
   widths.push_back(c.num_classes + 2 * c.num_classes * c.latent_dim);
   return widths;
 }
+
+// The hidden layers of `mlp` (Linear then ReLU, as Mlp::forward computes them) on
+// `contexts`, every product's columns as in a product of `reference` columns
+// (nn::gemmColumnsAsIn); the layers' outputs alternate in `scratch`, the last one goes
+// to `hidden`. Needs at least one hidden layer.
+template <typename Scalar>
+void runHiddenLayers(const nn::Mlp<Scalar>& mlp, const nn::ConstRef<Scalar>& contexts,
+                     Eigen::Index reference, nn::Matrix<Scalar> (&scratch)[2],
+                     nn::Matrix<Scalar>& hidden) {
+  const auto& layers = mlp.layers();
+  const std::size_t hidden_layers = layers.size() - 1;
+  for (std::size_t i = 0; i < hidden_layers; ++i) {
+    nn::Matrix<Scalar>& y = i + 1 == hidden_layers ? hidden : scratch[i % 2];
+    y.resize(layers[i].outFeatures(), contexts.cols());
+    if (i == 0) {
+      nn::gemmColumnsAsIn<Scalar>(y, layers[i].weight(), contexts, reference);
+    } else {
+      nn::gemmColumnsAsIn<Scalar>(y, layers[i].weight(), scratch[(i - 1) % 2], reference);
+    }
+    y.colwise() += layers[i].bias();
+    y = y.cwiseMax(Scalar(0));
+  }
+}
 }  // namespace
 
 template <typename Scalar>
@@ -88,12 +111,9 @@ void GmmEncoder<Scalar>::forward(const nn::ConstRef<Scalar>& contexts,
   checkWindows("forward", "input_dim", contexts.rows(), config_.input_dim, contexts.cols(),
                mask);
   const Eigen::Index columns = contexts.cols();
-  split_ = columns >= kSplitColumns ? columns / 2 : 0;
+  split_ = splitOf(columns);
   if (split_ > 0) {
-    for (std::size_t i = 0; i < mlp_.layers().size(); ++i) {
-      replica_.layers()[i].weight() = mlp_.layers()[i].weight();
-      replica_.layers()[i].bias() = mlp_.layers()[i].bias();
-    }
+    copyToReplica(0, mlp_.layers().size());
     pair_.run([&] { mlp_.forward(contexts.leftCols(split_)); },
                [&] { replica_.forward(contexts.rightCols(columns - split_)); });
     out_.resize(mlp_.outFeatures(), columns);
@@ -105,6 +125,14 @@ void GmmEncoder<Scalar>::forward(const nn::ConstRef<Scalar>& contexts,
 }
 
 template <typename Scalar>
+void GmmEncoder<Scalar>::copyToReplica(std::size_t first, std::size_t last) {
+  for (std::size_t i = first; i < last; ++i) {
+    replica_.layers()[i].weight() = mlp_.layers()[i].weight();
+    replica_.layers()[i].bias() = mlp_.layers()[i].bias();
+  }
+}
+
+template <typename Scalar>
 void GmmEncoder<Scalar>::encodeHidden(const nn::ConstRef<Scalar>& contexts,
                                       Eigen::Index window_columns, Mat& hidden) {
   if (contexts.rows() != config_.input_dim) {
@@ -112,25 +140,46 @@ void GmmEncoder<Scalar>::encodeHidden(const nn::ConstRef<Scalar>& contexts,
                                 std::to_string(contexts.rows()) + " rows, expected " +
                                 std::to_string(config_.input_dim));
   }
-  // Linear::forward then ReLU, as in Mlp::forward, one hidden layer at a time.
-  const auto& layers = mlp_.layers();
-  const std::size_t hidden_layers = layers.size() - 1;
+  const std::size_t hidden_layers = mlp_.layers().size() - 1;
   if (hidden_layers == 0) {
     hidden = contexts;
     return;
   }
-  for (std::size_t i = 0; i < hidden_layers; ++i) {
-    Mat& y = i + 1 == hidden_layers ? hidden : tick_hidden_[i % 2];
-    y.resize(layers[i].outFeatures(), contexts.cols());
-    if (i == 0) {
-      nn::gemmColumnsAsIn<Scalar>(y, layers[i].weight(), contexts, window_columns);
-    } else {
-      nn::gemmColumnsAsIn<Scalar>(y, layers[i].weight(), tick_hidden_[(i - 1) % 2],
-                                  window_columns);
-    }
-    y.colwise() += layers[i].bias();
-    y = y.cwiseMax(Scalar(0));
+  // The products of a forward() of window_columns columns have its halves' columns (the
+  // second half's one more at most, which changes no kernel choice from 2 columns on).
+  const Eigen::Index reference = splitOf(window_columns) > 0 ? splitOf(window_columns)
+                                                             : window_columns;
+  const Eigen::Index columns = contexts.cols();
+  const Eigen::Index split = splitOf(columns);
+  if (split == 0) {
+    runHiddenLayers<Scalar>(mlp_, contexts, reference, tick_hidden_, hidden);
+    return;
   }
+  copyToReplica(0, hidden_layers);
+  pair_.run(
+      [&] { runHiddenLayers<Scalar>(mlp_, contexts.leftCols(split), reference, tick_hidden_,
+                            half_hidden_[0]); },
+      [&] { runHiddenLayers<Scalar>(replica_, contexts.rightCols(columns - split), reference,
+                            replica_hidden_, half_hidden_[1]); });
+  hidden.resize(lastHiddenWidth(), columns);
+  hidden.leftCols(split) = half_hidden_[0];
+  hidden.rightCols(columns - split) = half_hidden_[1];
+}
+
+template <typename Scalar>
+bool GmmEncoder<Scalar>::encodesColumnsExactly(Eigen::Index window_columns) const {
+  const Eigen::Index split = splitOf(window_columns);
+  const Eigen::Index halves[] = {split > 0 ? split : window_columns, window_columns - split};
+  const auto& layers = mlp_.layers();
+  for (std::size_t i = 0; i + 1 < layers.size(); ++i) {
+    for (Eigen::Index reference : halves) {
+      if (!nn::gemmColumnsExact<Scalar>(layers[i].outFeatures(), layers[i].inFeatures(),
+                                        reference)) {
+        return false;
+      }
+    }
+  }
+  return true;
 }
 
 template <typename Scalar>
@@ -139,8 +188,22 @@ void GmmEncoder<Scalar>::forwardFromHidden(const nn::ConstRef<Scalar>& hidden,
   checkWindows("forwardFromHidden", "the last hidden width", hidden.rows(), lastHiddenWidth(),
                hidden.cols(), mask);
   backward_ready_ = false;
-  // Linear::forward keeps this input for a backward pass, which backward_ready_ refuses.
-  fuse(mlp_.layers().back().forward(hidden), mask);
+  // forwardUncached: no copy of the input, as no backward may follow (backward_ready_).
+  nn::Linear<Scalar>& head = mlp_.layers().back();
+  const Eigen::Index columns = hidden.cols();
+  const Eigen::Index split = splitOf(columns);
+  if (split == 0) {
+    fuse(head.forwardUncached(hidden), mask);
+    return;
+  }
+  copyToReplica(mlp_.layers().size() - 1, mlp_.layers().size());
+  nn::Linear<Scalar>& replica_head = replica_.layers().back();
+  pair_.run([&] { head.forwardUncached(hidden.leftCols(split)); },
+            [&] { replica_head.forwardUncached(hidden.rightCols(columns - split)); });
+  out_.resize(head.outFeatures(), columns);
+  out_.leftCols(split) = head.output();
+  out_.rightCols(columns - split) = replica_head.output();
+  fuse(out_, mask);
 }
 
 template <typename Scalar>

@@ -89,18 +89,28 @@ void gemm(Matrix<Scalar>& c, const ConstRef<Scalar>& a, bool transpose_a,
 }
 
 template <typename Scalar>
+bool gemmColumnsExact(Index m, Index k, Index reference_cols) {
+  if constexpr (std::is_same_v<Scalar, float>) {
+    // The bf16 kernel's columns never depend on the others (gemm_bf16.h): gemm is exact.
+    if (gemmPrecision() == Precision::Bf16) return true;
+    // gemm's routing for the reference shape (it sends one column to Eigen's gemv).
+    return reference_cols > 0 && !eigenDirect(m, reference_cols, k) &&
+           sgemmKernelPays(m, reference_cols, k, false, false);
+  } else {
+    return false;
+  }
+}
+
+template <typename Scalar>
 void gemmColumnsAsIn(Matrix<Scalar>& c, const ConstRef<Scalar>& a, const ConstRef<Scalar>& b,
                      Index reference_cols) {
   const Index m = a.rows(), k = a.cols(), n = b.cols();
   if constexpr (std::is_same_v<Scalar, float>) {
-    // The bf16 kernel's columns never depend on the others (gemm_bf16.h): gemm is exact.
-    if (gemmPrecision() == Precision::Bf16) {
+    if (gemmPrecision() == Precision::Bf16) {  // column-independent: gemm is exact
       gemm<Scalar>(c, a, false, b, false, false);
       return;
     }
-    // gemm's routing for the reference shape (it sends one column to Eigen's gemv).
-    if (n > 0 && !eigenDirect(m, reference_cols, k) &&
-        sgemmKernelPays(m, reference_cols, k, false, false)) {
+    if (n > 0 && gemmColumnsExact<Scalar>(m, k, reference_cols)) {
       if (b.rows() != k || c.rows() != m || c.cols() != n)
         throwShape("gemmColumnsAsIn", "cannot multiply " + shapeString(m, k) + " by " +
                                           shapeString(b.rows(), n) + " into " +
@@ -113,6 +123,8 @@ void gemmColumnsAsIn(Matrix<Scalar>& c, const ConstRef<Scalar>& a, const ConstRe
   gemm<Scalar>(c, a, false, b, false, false);
 }
 
+template bool gemmColumnsExact<float>(Index, Index, Index);
+template bool gemmColumnsExact<double>(Index, Index, Index);
 template void gemmColumnsAsIn<float>(Matrix<float>&, const ConstRef<float>&,
                                      const ConstRef<float>&, Index);
 template void gemmColumnsAsIn<double>(Matrix<double>&, const ConstRef<double>&,

@@ -224,6 +224,42 @@ TEST(GmmEncoder, SplitForwardIsThreadIndependentAndMatchesItsHalves) {
   EXPECT_LT(std::sqrt(err / norm), 1e-5);
 }
 
+// The hidden path (encodeHidden, then forwardFromHidden on the windows' hidden features)
+// gives forward()'s bits on split batches too, where the 3 + 2*6 = 15-row head is Eigen's
+// product, whose rounding of a column depends on its place in the product: forwardFromHidden
+// must run it on forward()'s halves. Where the hidden products are not exact (no float
+// kernel in the build) only to rounding.
+TEST(GmmEncoder, HiddenPathGivesForwardsBitsOnSplitBatches) {
+  std::mt19937_64 data_rng(12);
+  // 524 columns (halves of 262, past the head's last full 4-column panel, which Eigen's
+  // product rounds apart), 508 and 80: split, just not, and small.
+  for (int B : {131, 127, 20}) {
+    Windows w = randomWindows(B, data_rng);
+    const nn::Matrix<float> contexts = w.contexts.cast<float>(), mask = w.mask.cast<float>();
+    for (int threads : {1, 2}) {
+      SCOPED_TRACE(testing::Message() << "B " << B << " threads " << threads);
+      EncoderConfig config = smallConfig();
+      config.hidden = {40, 32};  // our float kernel's rows
+      config.threads = threads;
+      std::mt19937_64 rng(13);
+      GmmEncoder<float> whole(config, rng), parts(whole);
+      whole.forward(contexts, mask);
+      nn::Matrix<float> hidden;
+      parts.encodeHidden(contexts, contexts.cols(), hidden);
+      parts.forwardFromHidden(hidden, mask);
+      if (parts.encodesColumnsExactly(contexts.cols())) {
+        EXPECT_EQ(whole.means(), parts.means());
+        EXPECT_EQ(whole.variances(), parts.variances());
+        EXPECT_EQ(whole.classProbs(), parts.classProbs());
+      } else {
+        EXPECT_TRUE(whole.means().isApprox(parts.means(), 1e-5f));
+      }
+      EXPECT_THROW(parts.backward(whole.classProbs(), whole.means(), whole.variances()),
+                   std::logic_error);
+    }
+  }
+}
+
 TEST(GmmEncoder, RejectsWrongShapes) {
   std::mt19937_64 rng(5);
   GmmEncoder<float> enc(smallConfig(), rng);
