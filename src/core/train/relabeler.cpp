@@ -7,18 +7,91 @@ namespace cemrl {
 void Relabeler::relabel(ReplayBuffer& buffer, GmmEncoder<float>& encoder,
                         const Normalizer& normalizer) {
   const int T = encoder.config().context_length;
-  const int D = encoder.config().latent_dim;
   for (int start = 0; start < buffer.size(); start += batch_size_) {
     const int n = std::min(batch_size_, buffer.size() - start);
     slots_.resize(n);
     for (int i = 0; i < n; ++i) slots_[i] = buffer.slot(start + i);
-    buffer.gatherContexts(slots_, T, contexts_, mask_);
-    normalizer.applyMasked(contexts_, mask_);
-    encoder.forward(contexts_, mask_);
-    for (int i = 0; i < n; ++i) {
-      const int k = encoder.mostLikelyClass(i);
-      buffer.latents().col(slots_[i]) = encoder.means().block(k * D, i, D, 1);
+    if (encoder.encodesColumnsExactly(static_cast<Eigen::Index>(T) * n)) {
+      transitionsBatch(buffer, encoder, normalizer);
+    } else {
+      windowsBatch(buffer, encoder, normalizer);
     }
+    writeLatents(buffer, encoder);
+  }
+}
+
+void Relabeler::relabelByWindows(ReplayBuffer& buffer, GmmEncoder<float>& encoder,
+                                 const Normalizer& normalizer) {
+  for (int start = 0; start < buffer.size(); start += batch_size_) {
+    const int n = std::min(batch_size_, buffer.size() - start);
+    slots_.resize(n);
+    for (int i = 0; i < n; ++i) slots_[i] = buffer.slot(start + i);
+    windowsBatch(buffer, encoder, normalizer);
+    writeLatents(buffer, encoder);
+  }
+}
+
+void Relabeler::windowsBatch(const ReplayBuffer& buffer, GmmEncoder<float>& encoder,
+                             const Normalizer& normalizer) {
+  buffer.gatherContexts(slots_, encoder.config().context_length, contexts_, mask_);
+  normalizer.applyMasked(contexts_, mask_);
+  encoder.forward(contexts_, mask_);
+}
+
+void Relabeler::transitionsBatch(const ReplayBuffer& buffer, GmmEncoder<float>& encoder,
+                                 const Normalizer& normalizer) {
+  const int T = encoder.config().context_length;
+  const int n = static_cast<int>(slots_.size());
+  if (static_cast<int>(column_of_slot_.size()) != buffer.capacity()) {
+    column_of_slot_.assign(buffer.capacity(), -1);
+  }
+  // The windows as gatherContexts walks them (newest entry first), each entry naming its
+  // transition's column instead of holding its features.
+  distinct_.clear();
+  entry_column_.resize(static_cast<std::size_t>(T) * n);
+  mask_.resize(T, n);
+  for (int b = 0; b < n; ++b) {
+    int j = buffer.previousSlot(slots_[b]);
+    for (int k = T - 1; k >= 0; --k) {
+      const std::size_t e = static_cast<std::size_t>(b) * T + k;
+      if (j < 0) {
+        entry_column_[e] = -1;
+        mask_(k, b) = 0.0f;
+        continue;
+      }
+      int& column = column_of_slot_[j];
+      if (column < 0) {
+        column = static_cast<int>(distinct_.size());
+        distinct_.push_back(j);
+      }
+      entry_column_[e] = column;
+      mask_(k, b) = 1.0f;
+      j = buffer.previousSlot(j);
+    }
+  }
+  const int padding = static_cast<int>(distinct_.size());
+  buffer.gatherFeatures(distinct_, features_);
+  normalizer.apply(features_);  // elementwise: each column's bits as inside applyMasked's
+  features_.conservativeResize(Eigen::NoChange, padding + 1);
+  features_.col(padding).setZero();  // a padded entry, as applyMasked leaves it
+  for (int s : distinct_) column_of_slot_[s] = -1;
+
+  const Eigen::Index columns = static_cast<Eigen::Index>(T) * n;
+  encoder.encodeHidden(features_, columns, distinct_hidden_);
+  window_hidden_.resize(distinct_hidden_.rows(), columns);
+  for (Eigen::Index e = 0; e < columns; ++e) {
+    const int column = entry_column_[e];
+    window_hidden_.col(e) = distinct_hidden_.col(column < 0 ? padding : column);
+  }
+  encoder.forwardFromHidden(window_hidden_, mask_);
+}
+
+void Relabeler::writeLatents(ReplayBuffer& buffer, const GmmEncoder<float>& encoder) const {
+  const int D = encoder.config().latent_dim;
+  for (std::size_t i = 0; i < slots_.size(); ++i) {
+    const Eigen::Index b = static_cast<Eigen::Index>(i);
+    const int k = encoder.mostLikelyClass(b);
+    buffer.latents().col(slots_[i]) = encoder.means().block(k * D, b, D, 1);
   }
 }
 
