@@ -12,7 +12,8 @@ namespace cemrl {
 // the policy sees when it acts in that state.
 class Relabeler {
  public:
-  explicit Relabeler(int batch_size = 1024) : batch_size_(batch_size) {}
+  // Throws std::invalid_argument unless batch_size >= 1.
+  explicit Relabeler(int batch_size = 1024);
   // Targets in batches of batch_size in buffer order, each stored transition through the
   // encoder's hidden layers once per batch that reads it (GmmEncoder::encodeHidden: about
   // 1/T of relabelByWindows' products), the batch's windows then formed from those hidden

@@ -1,8 +1,17 @@
 #include "cemrl/train/relabeler.h"
 
 #include <map>
+#include <stdexcept>
+#include <string>
 
 namespace cemrl {
+
+Relabeler::Relabeler(int batch_size) : batch_size_(batch_size) {
+  if (batch_size < 1) {
+    throw std::invalid_argument("Relabeler: batch size must be >= 1, not " +
+                                std::to_string(batch_size));
+  }
+}
 
 void Relabeler::relabel(ReplayBuffer& buffer, GmmEncoder<float>& encoder,
                         const Normalizer& normalizer) {

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <iterator>
 #include <random>
+#include <stdexcept>
 #include <vector>
 
 #include "cemrl/data/normalizer.h"
@@ -146,6 +147,10 @@ TEST(Relabeler, NarrowLayersFallBackToWholeWindows) {
   GmmEncoder<float> encoder(encoderConfig(2, 2, {8, 7}), init);
   EXPECT_FALSE(encoder.encodesColumnsExactly(kT * 1024));
   for (int threads : {1, 2}) expectSameLatents({8, 7}, 2, 2, threads, nn::Precision::Fp32, 1024);
+}
+
+TEST(Relabeler, RejectsAnEmptyBatch) {
+  EXPECT_THROW(Relabeler relabeler(0), std::invalid_argument);
 }
 
 }  // namespace
