@@ -8,7 +8,8 @@
 #   scripts/cemrl.sh packages  install packages and check that they cover every command
 #                           and Python module used (scripts/check_packages.py)
 #   scripts/cemrl.sh bench [CKPT]  build, run the benchmarks in bench/ (environment step,
-#                           matrix products, the full graph on the shipped weights or on CKPT)
+#                           matrix products, relabelling, the full graph on the shipped
+#                           weights or on CKPT)
 # The catkin workspace lives in $CEMRL_WS (default: .ws/ in the clone, ignored by git),
 # with src/cemrl_ros linked to this repository.
 set -euo pipefail
@@ -158,11 +159,12 @@ case "$cmd" in
     install_packages; build; ros_env
     "$ws/devel/lib/cemrl_ros/env_step_bench"
     "$ws/devel/lib/cemrl_ros/gemm_bench"
+    "$ws/devel/lib/cemrl_ros/relabel_bench"
     roslaunch "$repo/bench/lockstep_bench.launch"
     # The full graph on the shipped weights, or on another model.ckpt given here: as
     # separate processes, then as nodelets in one manager.
     ckpt=$(realpath "${2:-$repo/weights/cheetah_non_stationary_vel/model.ckpt}")
     roslaunch "$repo/bench/graph_bench.launch" checkpoint:="$ckpt" count:=20000
     roslaunch "$repo/bench/graph_bench.launch" checkpoint:="$ckpt" count:=20000 nodelets:=true ;;
-  *) sed -n '2,13p' "$0"; [ "$cmd" = help ] || exit 2 ;;
+  *) sed -n '2,14p' "$0"; [ "$cmd" = help ] || exit 2 ;;
 esac
