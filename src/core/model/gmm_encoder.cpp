@@ -147,8 +147,8 @@ void GmmEncoder<Scalar>::encodeHidden(const nn::ConstRef<Scalar>& contexts,
   }
   // The products of a forward() of window_columns columns have its halves' columns (the
   // second half's one more at most, which changes no kernel choice from 2 columns on).
-  const Eigen::Index reference = splitOf(window_columns) > 0 ? splitOf(window_columns)
-                                                             : window_columns;
+  const Eigen::Index reference =
+      splitOf(window_columns) > 0 ? splitOf(window_columns) : window_columns;
   const Eigen::Index columns = contexts.cols();
   const Eigen::Index split = splitOf(columns);
   if (split == 0) {
@@ -157,10 +157,14 @@ void GmmEncoder<Scalar>::encodeHidden(const nn::ConstRef<Scalar>& contexts,
   }
   copyToReplica(0, hidden_layers);
   pair_.run(
-      [&] { runHiddenLayers<Scalar>(mlp_, contexts.leftCols(split), reference, tick_hidden_,
-                            half_hidden_[0]); },
-      [&] { runHiddenLayers<Scalar>(replica_, contexts.rightCols(columns - split), reference,
-                            replica_hidden_, half_hidden_[1]); });
+      [&] {
+        runHiddenLayers<Scalar>(mlp_, contexts.leftCols(split), reference, tick_hidden_,
+                                half_hidden_[0]);
+      },
+      [&] {
+        runHiddenLayers<Scalar>(replica_, contexts.rightCols(columns - split), reference,
+                                replica_hidden_, half_hidden_[1]);
+      });
   hidden.resize(lastHiddenWidth(), columns);
   hidden.leftCols(split) = half_hidden_[0];
   hidden.rightCols(columns - split) = half_hidden_[1];
