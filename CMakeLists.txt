@@ -167,6 +167,10 @@ if(CATKIN_ENABLE_TESTING)
   if(TARGET train_test_eval_seeds)
     add_dependencies(train_test_eval_seeds cemrl_eval)
   endif()
+  # The diagnosis tools' test runs cemrl_eval's ablation trace and cemrl_probe.
+  if(TARGET train_test_diagnosis_tools)
+    add_dependencies(train_test_diagnosis_tools cemrl_eval cemrl_probe)
+  endif()
 
   # test/ros/<name>.test with a test/ros/<name>.cpp is a rostest driven by that gtest
   # node; a .test without one (hztest and the like) runs as it is.

@@ -110,7 +110,8 @@ int run(int argc, char** argv) {
           << b.z[0] << ',' << b.z_variance[0];
     for (int k = 0; k < b.class_probs.size(); ++k) trace << ',' << b.class_probs[k];
     trace << ',' << t.task.name() << ',' << (*tick.policy_z)[0];
-    if (ablation == "all") trace << ',' << variant_label;
+    // Quoted: a label can hold a comma ("z noise N(0, 5^2)"), which would split the field.
+    if (ablation == "all") trace << ",\"" << variant_label << '"';
     trace << '\n';
   };
 

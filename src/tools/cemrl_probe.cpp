@@ -1,4 +1,4 @@
-// cemrl_probe --config <yaml> [--policy zero|random|constant|sine] [--amplitude A]
+// cemrl_probe --config <name|yaml> [--policy zero|random|constant|sine] [--amplitude A]
 //             [--period S] [--episodes N] [--seed S] [--task P] [--family F]
 //             [--set key=value ...] [--pose joint=value ...] [--trace csv]
 // Runs a config's environment (no learning, no checkpoint) under an open-loop action
@@ -15,7 +15,10 @@
 #include <cstdio>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <random>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -23,8 +26,10 @@
 
 #include "guarded_main.h"
 
+#include "cemrl/config/config_lookup.h"
 #include "cemrl/env/environment.h"
 #include "cemrl/env/robot.h"
+#include "cemrl/io/config_reader.h"
 
 namespace {
 
@@ -102,7 +107,9 @@ int run(int argc, char** argv) {
   int episodes = 5;
   uint64_t seed = 1;
   double amplitude = 1.0, period = 0.5, task_param = std::nan("");
-  app.add_option("--config", config_path, "config YAML (its env mapping is used)")->required();
+  app.add_option("--config", config_path,
+                 "config name (config/NAME.yaml) or YAML file; its env mapping is used")
+      ->required();
   app.add_option("--policy", policy,
                  "zero; random: U(-A, A) per joint and step; constant: A on every joint; "
                  "sine: A sin(2 pi t / period + phase_i), phases spread over the joints")
@@ -122,7 +129,8 @@ int run(int argc, char** argv) {
   app.add_option("--trace", trace_path, "write every step's terms to this CSV");
   CLI11_PARSE(app, argc, argv);
 
-  YAML::Node root = YAML::LoadFile(config_path);
+  config_path = cemrl::configPath(config_path);
+  YAML::Node root = cemrl::loadYamlFile(config_path);
   YAML::Node env_node = root["env"] ? root["env"] : root;
   for (const std::string& s : sets) {
     const auto eq = s.find('=');
@@ -167,6 +175,9 @@ int run(int argc, char** argv) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> uniform(-1.0, 1.0);
   double sum_steps = 0, sum_return = 0, sum_v = 0;
+  // The ant's steps upside down (up axis below the horizontal) and how many of them the
+  // health check still calls healthy: a turned-over ant that earns the alive bonus.
+  long upside_down = 0, upside_down_healthy = 0;
   Terms all;
   long all_steps = 0;
   Eigen::VectorXd action(nu);
@@ -211,6 +222,10 @@ int run(int argc, char** argv) {
       const double h = torsoHeight(env), att = attitude(env);
       h_min = std::min(h_min, h); h_max = std::max(h_max, h);
       att_min = std::min(att_min, att); att_max = std::max(att_max, att);
+      if (env.robot().name() == "ant" && att < 0) {
+        ++upside_down;
+        upside_down_healthy += healthy;
+      }
       if (trace.is_open()) {
         trace << e << ',' << steps << ',' << acting.params[0] << ',' << t->forward_velocity << ','
               << h << ',' << att << ',' << s.total << ',' << s.task << ',' << s.ctrl << ','
@@ -236,6 +251,10 @@ int run(int argc, char** argv) {
               "ctrl %.3f, alive %.2f, contact %.4f, total %.3f\n",
               episodes, sum_steps / episodes, sum_v / episodes, sum_return / episodes,
               all.task / n, -all.ctrl / n, all.alive / n, -all.contact / n, all.total / n);
+  if (env.robot().name() == "ant") {
+    std::printf("upside down (torso's up axis below the horizontal): %ld of %ld steps, %ld of "
+                "them healthy\n", upside_down, all_steps, upside_down_healthy);
+  }
   return 0;
 }
 
