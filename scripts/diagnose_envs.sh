@@ -26,19 +26,19 @@ ps() { echo "\$ cemrl_probe $*"; "$probe" "$@" | sed -n '1,2p;/^mean of/,$p'; ec
 for robot in hopper walker2d; do
   {
     for cfg in ${robot}_non_stationary_vel ${robot}_stationary_vel; do
-      ps --config config/$cfg.yaml --policy zero --episodes 30
-      ps --config config/$cfg.yaml --policy random --episodes 30
+      ps --config "config/$cfg.yaml" --policy zero --episodes 30
+      ps --config "config/$cfg.yaml" --policy random --episodes 30
     done
     # One goal, every episode listed: why each one ends.
-    p --config config/${robot}_non_stationary_vel.yaml --policy zero --episodes 10 --task 1.5
-    p --config config/${robot}_non_stationary_vel.yaml --policy random --episodes 10 --task 1.5
+    p --config "config/${robot}_non_stationary_vel.yaml" --policy zero --episodes 10 --task 1.5
+    p --config "config/${robot}_non_stationary_vel.yaml" --policy random --episodes 10 --task 1.5
   } >"$out/probe_$robot.txt"
 done
 
 {
   for cfg in ant_non_stationary_vel ant_stationary_vel ant_non_stationary_dir ant_stationary_dir; do
-    ps --config config/$cfg.yaml --policy zero --episodes 30
-    ps --config config/$cfg.yaml --policy random --episodes 30
+    ps --config "config/$cfg.yaml" --policy zero --episodes 30
+    ps --config "config/$cfg.yaml" --policy random --episodes 30
   done
   p --config config/ant_non_stationary_vel.yaml --policy random --episodes 30 --task 1
   p --config config/ant_non_stationary_dir.yaml --policy random --episodes 30 --task 1
@@ -67,7 +67,7 @@ done
         for f in -0.4 0 0.785; do
           h=$("$probe" --config config/cheetah_mixed_tasks.yaml --family stand_up --task 0 \
             --episodes 1 --set episode_length=1 --set 'reset_noise={qpos: 0, qvel: 0}' \
-            --pose rooty=$r --pose bthigh=$t --pose bshin=$s --pose bfoot=$f |
+            --pose "rooty=$r" --pose "bthigh=$t" --pose "bshin=$s" --pose "bfoot=$f" |
             awk '/pose:/ {print $4}')
           echo "$h rooty=$r bthigh=$t bshin=$s bfoot=$f"
         done

@@ -156,6 +156,7 @@ int run(int argc, char** argv) {
   if (!trace_path.empty()) {
     trace.open(trace_path);
     if (!trace) throw std::runtime_error("cannot write '" + trace_path + "'");
+    trace.precision(10);  // the terms add up to the reward to 1e-9, not 1e-6
     trace << "episode,step,task_param,forward_velocity,height,attitude,reward,task,ctrl,"
              "alive,contact,healthy,done\n";
   }

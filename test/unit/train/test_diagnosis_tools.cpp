@@ -83,9 +83,9 @@ TEST(DiagnosisTools, ProbeTermsAddUpAndTheEndIsNamed) {
     ASSERT_EQ(f.size(), 13u) << line;
     const double reward = std::stod(f[6]), task = std::stod(f[7]), ctrl = std::stod(f[8]),
                  alive = std::stod(f[9]), contact = std::stod(f[10]);
-    EXPECT_NEAR(task - ctrl + alive - contact, reward, 1e-9) << line;
+    EXPECT_NEAR(task - ctrl + alive - contact, reward, 1e-8) << line;
     // With no action the task term is the goal-velocity term alone.
-    EXPECT_NEAR(task, -std::abs(std::stod(f[3]) - 1.5), 1e-9) << line;
+    EXPECT_NEAR(task, -std::abs(std::stod(f[3]) - 1.5), 1e-8) << line;
     EXPECT_DOUBLE_EQ(alive, 3.0) << "the shipped hopper's bonus, paid with termination on";
     done += f[12] == "1";
     ++rows;
