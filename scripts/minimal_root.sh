@@ -181,6 +181,10 @@ cp /etc/hosts "$root/etc/hosts"
 printf '#!/bin/sh\nexit 101\n' >"$root/usr/sbin/policy-rc.d"
 chmod +x "$root/usr/sbin/policy-rc.d"
 
+# The root is a mount point of its own, as a container's is: a chroot into a plain folder
+# cannot change the propagation of its / (unshare --mount --propagation private, which
+# scripts/check_install.sh needs, fails there with "Invalid argument").
+mount --bind "$root" "$root"
 mount -t proc proc "$root/proc"
 mount -t sysfs sysfs "$root/sys"
 mount --rbind /dev "$root/dev"
