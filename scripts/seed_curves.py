@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Learning-curve figures over training seeds, from their progress.csv files.
 
-usage: seed_curves.py --reference NAME PROGRESS.csv [PROGRESS.csv ...]
+usage: seed_curves.py --reference NAME [--until STEPS] [--epoch-seconds S] PROGRESS.csv ...
 
 For the per-epoch evaluation columns eval_return_fixed (task fixed per episode) and
 eval_return_switch (task changes inside episodes) of runs of one config on several
@@ -12,6 +12,11 @@ it; then the median curve's last value and the seeds' range there. Learning-curv
 ("passes the released X at N steps") should come from the median curve: one seed's first
 crossing of a few-episode evaluation is a lucky epoch as often as not. The per-epoch
 evaluation is cemrl_train's (eval.episodes test episodes, the same seeds every epoch).
+--until STEPS reads each run only up to that many env steps (to set runs of different
+lengths side by side at the same budget). --epoch-seconds S also gives each crossing of
+the median curve as a wall clock, at S seconds an epoch (an epoch's time measured apart,
+e.g. by bench/epoch_profile.sh on an idle machine: the runs' own wall_time_s depends on
+what shared the machine with them).
 """
 import argparse
 import csv
@@ -49,6 +54,10 @@ def steps_k(steps):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--reference", required=True, help="a key of plot_training.REFERENCE")
+    ap.add_argument("--until", type=float, default=math.inf,
+                    help="read each run up to this many env steps")
+    ap.add_argument("--epoch-seconds", type=float, default=None,
+                    help="seconds an epoch, to give the median curve's crossings as time")
     ap.add_argument("csv", nargs="+")
     args = ap.parse_args()
     # Imported here: plot_training pulls in matplotlib, which --help does not need.
@@ -57,7 +66,9 @@ def main():
         sys.exit(f"unknown reference '{args.reference}' (known: "
                  f"{', '.join(sorted(plot_training.REFERENCE))})")
     reference = plot_training.REFERENCE[args.reference]
-    runs = [load(p) for p in args.csv]
+    runs = [{s: r for s, r in load(p).items() if s <= args.until} for p in args.csv]
+    if not all(runs):
+        sys.exit(f"a run has no epoch up to {args.until:g} env steps")
     common = sorted(set.intersection(*(set(r) for r in runs)))
     print(f"{len(runs)} training seeds: {' '.join(os.path.basename(p) for p in args.csv)}")
     print(f"per-epoch evaluation, {len(common)} env-step values every run logged, last "
@@ -78,8 +89,13 @@ def main():
             for r in runs:
                 firsts.append(next((s for s in sorted(r) if value(r[s], column) >= r_ref), None))
             med_first = next((s for s, m, _, _ in median if m >= r_ref), None)
+            when = ""
+            if args.epoch_seconds and med_first is not None:
+                epoch = int(runs[0][med_first]["epoch"])
+                when = (f" (epoch {epoch}: {epoch * args.epoch_seconds / 60:.1f} min at "
+                        f"{args.epoch_seconds:g} s an epoch)")
             print(f"  reaches {r_ref:.1f} (released at {steps_k(s_ref)}): median curve "
-                  f"{steps_k(med_first)}; per seed " + ", ".join(steps_k(f) for f in firsts))
+                  f"{steps_k(med_first)}{when}; per seed " + ", ".join(steps_k(f) for f in firsts))
         s, m, lo, hi = median[-1]
         best = max(median, key=lambda t: t[1])
         print(f"  median curve at {steps_k(s)}: {m:.1f} (seeds {lo:.1f} to {hi:.1f}); its best "
