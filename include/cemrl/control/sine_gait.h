@@ -21,6 +21,9 @@ class SineGait {
   static std::vector<double> defaultPhases(int joints);
 
   int actionDim() const { return static_cast<int>(phases_.size()); }
+  double frequency() const { return frequency_hz_; }
+  double amplitude() const { return amplitude_; }
+  const std::vector<double>& phases() const { return phases_; }
   void action(double time, Eigen::Ref<Eigen::VectorXd> out) const;
 
  private:

@@ -56,7 +56,16 @@ struct TriggerConfig {
   // Keys of a trigger mapping; missing ones keep the values of `defaults`.
   static TriggerConfig fromYaml(const YAML::Node& node, const std::string& where,
                                 const TriggerConfig& defaults);
+  // Throws std::invalid_argument, naming the field and its value, for intervals outside
+  // 1 <= min_interval_steps <= max_interval_steps or landmark_spacing <= 0,
+  // landmark_jitter < 0 (or NaN).
+  void validate() const;
+  // "time, 100-300 steps", "location, every 10 + U[0, 5] m", "none", "command".
+  std::string describe() const;
 };
+
+// Field by field (a live reconfiguration sets only a trigger that changed).
+bool operator==(const TriggerConfig& a, const TriggerConfig& b);
 
 // How the reset noise on qvel is drawn.
 enum class NoiseDistribution { Normal, Uniform };

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "cemrl/env/body_pose.h"
+#include "cemrl/env/body_velocity.h"
 #include "cemrl/env/env_config.h"
 #include "cemrl/env/env_spec.h"
 #include "cemrl/env/joint_state.h"
@@ -75,6 +76,10 @@ class Environment {
   bool episodeOver() const { return episode_over_; }
   int lastClippedCount() const { return clipped_; }
   const TaskTrigger& trigger() const { return trigger_; }
+  // Changes the trigger of this and later episodes (TaskTrigger::setConfig: the next
+  // change is drawn from the robot's position and step now; config().trigger follows).
+  // Throws std::invalid_argument for an invalid config and keeps the old one.
+  void setTrigger(const TriggerConfig& trigger);
   const Transition& lastTransition() const { return transition_; }
   // Simulated time of the last transition; never goes backwards, resets included.
   double time() const { return clock_; }
@@ -84,6 +89,10 @@ class Environment {
   std::vector<JointState> jointStates() const;
   // The world pose of the robot's base body (robot().baseBody()): the tf world -> base.
   BodyPose basePose() const;
+  // The base body's velocity in its own frame (the twist of nav_msgs/Odometry, whose
+  // child frame is the base). From the same MuJoCo kinematics as basePose(), those of
+  // the state before the last physics substep, so that pose and twist agree.
+  BodyVelocity baseVelocity() const;
   // Direct access for tests that inject faults.
   MujocoSim& sim() { return sim_; }
   const MujocoSim& sim() const { return sim_; }

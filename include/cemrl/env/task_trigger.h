@@ -19,6 +19,13 @@ class TaskTrigger {
   // change before the next step; the next interval or landmark is drawn then. Until the
   // first change, a landmark on the side config.first_landmark excludes does not count.
   bool update(double x, std::mt19937_64& rng);
+  // A new mode, intervals or landmark spacing while an episode runs (a live
+  // reconfiguration): validated first (std::invalid_argument, the old config kept), then
+  // the next change is drawn under it from where the robot is: a time trigger counts its
+  // new interval from this step, a location trigger puts its landmarks one new spacing
+  // ahead of and behind the torso's forward position x (m). The episode's change count
+  // stays, so config.first_landmark still only rules the episode's first change.
+  void setConfig(const TriggerConfig& config, double x, std::mt19937_64& rng);
 
   double nextPositiveLandmark() const { return positive_landmark_; }
   double nextNegativeLandmark() const { return negative_landmark_; }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <stdexcept>
@@ -96,6 +97,48 @@ TriggerConfig TriggerConfig::fromYaml(const YAML::Node& node, const std::string&
   }
   r.finish();
   return c;
+}
+
+void TriggerConfig::validate() const {
+  if (min_interval_steps < 1 || max_interval_steps < min_interval_steps) {
+    throw std::invalid_argument(
+        "trigger needs 1 <= min_interval_steps <= max_interval_steps (got " +
+        std::to_string(min_interval_steps) + " and " + std::to_string(max_interval_steps) + ")");
+  }
+  if (!(landmark_spacing > 0) || !(landmark_jitter >= 0) || !std::isfinite(landmark_spacing) ||
+      !std::isfinite(landmark_jitter)) {
+    throw std::invalid_argument(
+        "trigger needs finite landmark_spacing > 0 and landmark_jitter >= 0 (got " +
+        std::to_string(landmark_spacing) + " m and " + std::to_string(landmark_jitter) + " m)");
+  }
+}
+
+bool operator==(const TriggerConfig& a, const TriggerConfig& b) {
+  return a.mode == b.mode && a.min_interval_steps == b.min_interval_steps &&
+         a.max_interval_steps == b.max_interval_steps &&
+         a.landmark_spacing == b.landmark_spacing && a.landmark_jitter == b.landmark_jitter &&
+         a.first_landmark == b.first_landmark;
+}
+
+std::string TriggerConfig::describe() const {
+  // %g: 10 rather than 10.000000.
+  auto number = [](double x) {
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%g", x);
+    return std::string(buffer);
+  };
+  switch (mode) {
+    case TriggerMode::Time:
+      return "time, every " + std::to_string(min_interval_steps) + "-" +
+             std::to_string(max_interval_steps) + " steps";
+    case TriggerMode::Location:
+      return "location, every " + number(landmark_spacing) + " + U[0, " +
+             number(landmark_jitter) + "] m";
+    case TriggerMode::None:
+    case TriggerMode::Command:
+      return toString(mode);
+  }
+  return toString(mode);
 }
 
 EnvConfig EnvConfig::fromYaml(const YAML::Node& env) {
@@ -222,11 +265,10 @@ void EnvConfig::validate() const {
       tasks.num_test > kMaxTasks) {
     fail("tasks.num_train/num_test must be in [1, " + std::to_string(kMaxTasks) + "]");
   }
-  if (trigger.min_interval_steps < 1 || trigger.max_interval_steps < trigger.min_interval_steps) {
-    fail("trigger needs 1 <= min_interval_steps <= max_interval_steps");
-  }
-  if (!(trigger.landmark_spacing > 0) || !(trigger.landmark_jitter >= 0)) {
-    fail("trigger needs landmark_spacing > 0 and landmark_jitter >= 0");
+  try {
+    trigger.validate();
+  } catch (const std::invalid_argument& e) {
+    fail(e.what());
   }
 }
 

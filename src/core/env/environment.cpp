@@ -65,6 +65,27 @@ BodyPose Environment::basePose() const {
   return pose;
 }
 
+BodyVelocity Environment::baseVelocity() const {
+  const int body = sim_.bodyId(robot_->baseBody());
+  // mjOBJ_XBODY: the body frame of xpos / xquat (mjOBJ_BODY would be its inertial frame,
+  // at the centre of mass along the principal axes); flg_local 1: both parts in that
+  // frame, about its origin; MuJoCo orders them
+  // angular then linear.
+  mjtNum twist[6];
+  mj_objectVelocity(sim_.model(), sim_.data(), mjOBJ_XBODY, body, twist, 1);
+  BodyVelocity v;
+  for (int k = 0; k < 3; ++k) {
+    v.angular[k] = twist[k];
+    v.linear[k] = twist[3 + k];
+  }
+  return v;
+}
+
+void Environment::setTrigger(const TriggerConfig& trigger) {
+  trigger_.setConfig(trigger, robot_->forwardPosition(sim_), rng_);
+  config_.trigger = trigger;
+}
+
 void Environment::checkTaskFits(const Task& task) const {
   validateTask(task);
   if (!config_.tasks.includes(task.family)) {

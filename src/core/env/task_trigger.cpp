@@ -10,6 +10,15 @@ void TaskTrigger::reset(std::mt19937_64& rng) {
   negative_landmark_ = -landmarkStep(rng);
 }
 
+void TaskTrigger::setConfig(const TriggerConfig& config, double x, std::mt19937_64& rng) {
+  config.validate();
+  config_ = config;
+  steps_since_change_ = 0;
+  interval_ = drawInterval(rng);
+  positive_landmark_ = x + landmarkStep(rng);
+  negative_landmark_ = x - landmarkStep(rng);
+}
+
 bool TaskTrigger::update(double x, std::mt19937_64& rng) {
   ++steps_since_change_;
   switch (config_.mode) {

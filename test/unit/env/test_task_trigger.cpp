@@ -1,4 +1,7 @@
 // Task changes inside an episode: by location, by time, never (stationary), by command.
+#include <stdexcept>
+#include <string>
+
 #include <gtest/gtest.h>
 
 #include "cemrl/env/environment.h"
@@ -148,6 +151,93 @@ TEST(TaskTrigger, TestSplitDrawsTestTasks) {
     ASSERT_LT(task.index, static_cast<int>(test.size()));
     EXPECT_EQ(task, test[task.index]);
   }
+}
+
+// Live reconfiguration (Environment::setTrigger, what sim_node's dynamic_reconfigure
+// calls): the next change follows the new config from where the robot is now.
+TEST(TaskTrigger, NewTimeIntervalsCountFromTheStepTheyAreSet) {
+  EnvConfig c = configWith(TriggerMode::Time);
+  c.trigger.min_interval_steps = c.trigger.max_interval_steps = 500;
+  Environment env(c);
+  env.reset(3);
+  for (int i = 0; i < 10; ++i) env.step(kZero);
+  TriggerConfig fast = c.trigger;
+  fast.min_interval_steps = fast.max_interval_steps = 4;
+  env.setTrigger(fast);
+  EXPECT_EQ(env.config().trigger.max_interval_steps, 4);
+  EXPECT_EQ(env.trigger().config().max_interval_steps, 4);
+  EXPECT_EQ(env.trigger().stepsUntilChange(), 4);
+  const Task before = env.currentTask();
+  for (int i = 0; i < 3; ++i) env.step(kZero);
+  EXPECT_EQ(env.currentTask(), before) << "3 of the new 4 steps";
+  env.step(kZero);
+  EXPECT_NE(env.currentTask().index, before.index) << "the 4th step changes the task";
+  // The next episode draws from the new config too.
+  env.reset(4);
+  EXPECT_EQ(env.trigger().stepsUntilChange(), 4);
+}
+
+TEST(TaskTrigger, NewLandmarksAreOneSpacingFromTheTorso) {
+  Environment env(configWith(TriggerMode::Time));
+  env.reset(5);
+  placeTorso(env, 3.0);
+  TriggerConfig location;
+  location.mode = TriggerMode::Location;
+  location.landmark_spacing = 2.0;
+  location.landmark_jitter = 0.0;
+  env.setTrigger(location);
+  EXPECT_DOUBLE_EQ(env.trigger().nextPositiveLandmark(), 5.0);
+  EXPECT_DOUBLE_EQ(env.trigger().nextNegativeLandmark(), 1.0);
+  const Task before = env.currentTask();
+  placeTorso(env, 5.5);
+  env.step(kZero);
+  EXPECT_NE(env.currentTask().index, before.index);
+}
+
+TEST(TaskTrigger, SwitchedOffNoLongerChangesTheTask) {
+  EnvConfig c = configWith(TriggerMode::Time);
+  c.trigger.min_interval_steps = c.trigger.max_interval_steps = 2;
+  Environment env(c);
+  env.reset(6);
+  TriggerConfig off = c.trigger;
+  off.mode = TriggerMode::None;
+  env.setTrigger(off);
+  const Task before = env.currentTask();
+  for (int i = 0; i < 20; ++i) env.step(kZero);
+  EXPECT_EQ(env.currentTask(), before);
+}
+
+TEST(TaskTrigger, InvalidConfigIsRefusedAndTheOldOneKept) {
+  EnvConfig c = configWith(TriggerMode::Time);
+  c.trigger.min_interval_steps = c.trigger.max_interval_steps = 7;
+  Environment env(c);
+  env.reset(7);
+  env.step(kZero);
+  TriggerConfig bad = c.trigger;
+  bad.min_interval_steps = 50;
+  bad.max_interval_steps = 10;
+  try {
+    env.setTrigger(bad);
+    FAIL() << "min_interval_steps > max_interval_steps accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("got 50 and 10"), std::string::npos) << e.what();
+  }
+  TriggerConfig no_spacing = c.trigger;
+  no_spacing.landmark_spacing = 0.0;
+  EXPECT_THROW(env.setTrigger(no_spacing), std::invalid_argument);
+  EXPECT_EQ(env.config().trigger.min_interval_steps, 7);
+  EXPECT_EQ(env.trigger().config().min_interval_steps, 7);
+  EXPECT_EQ(env.trigger().stepsUntilChange(), 6) << "the running interval is untouched";
+}
+
+TEST(TaskTrigger, DescribeNamesTheModeAndItsNumbers) {
+  TriggerConfig c;
+  c.mode = TriggerMode::Time;
+  EXPECT_EQ(c.describe(), "time, every 100-300 steps");
+  c.mode = TriggerMode::Location;
+  EXPECT_EQ(c.describe(), "location, every 10 + U[0, 5] m");
+  c.mode = TriggerMode::Command;
+  EXPECT_EQ(c.describe(), "command");
 }
 
 }  // namespace
