@@ -33,9 +33,12 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
 endif()
 add_compile_options(-Wall -Wextra)
 
+# pluginlib: the nodelets' class_list_macros; xmlrpcpp: included by our installed headers;
+# dynamic_reconfigure: cfg/*.cfg, the nodes' live settings; nav_msgs: the sim's odom.
 set(CEMRL_CATKIN_COMPONENTS
-  roscpp message_generation std_msgs sensor_msgs geometry_msgs std_srvs rosgraph_msgs
-  diagnostic_msgs diagnostic_updater tf2 tf2_ros urdf rosbag nodelet)
+  roscpp message_generation std_msgs sensor_msgs geometry_msgs nav_msgs std_srvs
+  rosgraph_msgs diagnostic_msgs diagnostic_updater dynamic_reconfigure tf2 tf2_ros urdf
+  rosbag nodelet pluginlib xmlrpcpp)
 find_package(catkin REQUIRED COMPONENTS ${CEMRL_CATKIN_COMPONENTS})
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 # MuJoCo's CMake config needs libqhull-dev and libgl-dev (scripts/debian_packages.txt).
@@ -43,20 +46,22 @@ find_package(mujoco REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
-find_package(urdfdom REQUIRED)
 
 file(GLOB CEMRL_MSG_FILES RELATIVE ${PROJECT_SOURCE_DIR}/msg CONFIGURE_DEPENDS msg/*.msg)
 file(GLOB CEMRL_SRV_FILES RELATIVE ${PROJECT_SOURCE_DIR}/srv CONFIGURE_DEPENDS srv/*.srv)
 add_message_files(FILES ${CEMRL_MSG_FILES})
 add_service_files(FILES ${CEMRL_SRV_FILES})
 generate_messages(DEPENDENCIES std_msgs sensor_msgs geometry_msgs)
+# cemrl_ros/<Name>Config.h and the Python cfg module: the live settings of policy_node,
+# sim_node and gait_node (Debian's dynamic_reconfigure macro; before catkin_package).
+generate_dynamic_reconfigure_options(cfg/Policy.cfg cfg/Sim.cfg cfg/Gait.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES cemrl_core cemrl_ros
-  CATKIN_DEPENDS roscpp message_runtime std_msgs sensor_msgs geometry_msgs std_srvs
-                 rosgraph_msgs diagnostic_msgs diagnostic_updater tf2 tf2_ros urdf rosbag
-                 nodelet
+  CATKIN_DEPENDS roscpp message_runtime std_msgs sensor_msgs geometry_msgs nav_msgs std_srvs
+                 rosgraph_msgs diagnostic_msgs diagnostic_updater dynamic_reconfigure tf2
+                 tf2_ros urdf rosbag nodelet pluginlib xmlrpcpp
   DEPENDS EIGEN3)
 
 # ---------------------------------------------------------------- core (no ROS)
@@ -79,7 +84,8 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
 add_library(cemrl_ros ${CEMRL_ROS_SOURCES})
 target_include_directories(cemrl_ros PUBLIC include)
 target_link_libraries(cemrl_ros PUBLIC cemrl_core ${catkin_LIBRARIES})
-add_dependencies(cemrl_ros ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
+add_dependencies(cemrl_ros ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg
+  ${catkin_EXPORTED_TARGETS})
 
 # ---------------------------------------------------------------- executables
 file(GLOB CEMRL_NODE_SOURCES CONFIGURE_DEPENDS src/nodes/*_node.cpp)
@@ -140,6 +146,8 @@ install(FILES scripts/rank_correlation.py scripts/trace_csv.py
 
 # ---------------------------------------------------------------- tests
 if(CATKIN_ENABLE_TESTING)
+  # Only the unit tests parse the URDF twins with urdfdom directly.
+  find_package(urdfdom REQUIRED)
   # One gtest binary per test/unit/<area>/test_<thing>.cpp, linked to the core only:
   # the unit tests must run without a ROS master. Area `ros` tests the node library's
   # master-free helpers and links it too.

@@ -36,6 +36,12 @@
   <depend>urdf</depend>
   <depend>rosbag</depend>
   <depend>nodelet</depend>
+  <!-- cfg/*.cfg: the live settings of policy_node, sim_node and gait_node (the C++
+       server, the generator at build time, the Python client for dynparam and the
+       dynamic_reconfigure rostest). -->
+  <depend>dynamic_reconfigure</depend>
+  <!-- sim_node's ground-truth odom (nav_msgs/Odometry). -->
+  <depend>nav_msgs</depend>
   <!-- Included directly: xmlrpcpp by the installed headers (include/cemrl_ros/*_param*.h),
        pluginlib by the nodelets' class_list_macros; the nodelet manager loads the
        nodelets through pluginlib at run time. -->

@@ -57,6 +57,12 @@ diagnostic_msgs:
 diagnostic_updater:
   debian:
     bookworm: [libdiagnostic-updater-dev, python3-diagnostic-updater]
+dynamic_reconfigure:
+  debian:
+    bookworm: [libdynamic-reconfigure-config-init-mutex-dev, python3-dynamic-reconfigure]
+nav_msgs:
+  debian:
+    bookworm: [libnav-msgs-dev, python3-nav-msgs, ros-nav-msgs]
 
 # ---- frames, robot model, bags, nodelets
 tf2:

@@ -134,6 +134,9 @@ class BeliefPairing {
   // Answers in a row that were not on their own belief (0 after one that was).
   uint64_t staleRun() const { return stale_run_; }
   double beliefTimeout() const { return timeout_; }
+  // A new timeout (a live reconfiguration): it applies to the transitions already
+  // waiting too, so a shorter one answers those now overdue at the next expire().
+  void setBeliefTimeout(double belief_timeout) { timeout_ = belief_timeout; }
 
  private:
   struct Pending {

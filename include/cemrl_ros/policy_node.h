@@ -52,6 +52,11 @@
 //   ~z_noise_std        double  5.0     s of the noise ablation (seeded by ~seed)
 //   ~diagnostic_period  double  1.0     s between diagnostics (diagnostic_updater)
 //
+// Live settings (dynamic_reconfigure, cfg/Policy.cfg, started from the parameters
+// above): deterministic, ablation, z_noise_std, belief_timeout. Each applies from the
+// next action; a change is logged (ros.cemrl_ros.policy) and shown in the diagnostics;
+// a refused request (PolicySettings::validate) leaves every setting as it was.
+//
 // Threads: ticks run on the thread that calls run(); checkpoints are read and checked on
 // ModelReloader's thread and swapped in under a lock between two ticks.
 
@@ -61,7 +66,9 @@
 #include <string>
 #include <vector>
 
+#include <boost/thread/recursive_mutex.hpp>
 #include <diagnostic_updater/diagnostic_updater.h>
+#include <dynamic_reconfigure/server.h>
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <sensor_msgs/JointState.h>
@@ -71,12 +78,15 @@
 #include "cemrl/model/latent_ablation.h"
 #include "cemrl_ros/wall_paced_diagnostics.h"
 #include "cemrl_ros/Action.h"
+#include "cemrl_ros/PolicyConfig.h"
 #include "cemrl_ros/TaskBelief.h"
 #include "cemrl_ros/Transition.h"
 #include "cemrl_ros/belief_conversions.h"
 #include "cemrl_ros/belief_pairing.h"
 #include "cemrl_ros/model_reloader.h"
 #include "cemrl_ros/node_counters.h"
+#include "cemrl_ros/policy_settings.h"
+#include "cemrl_ros/reconfigure_record.h"
 
 #include "cemrl_ros/node_loop.h"
 
@@ -101,6 +111,9 @@ class PolicyNode {
   // the latency. Model lock held.
   void act(const Transition& t, const Eigen::VectorXf& z, double received);
   void install(std::unique_ptr<cemrl::CemrlModel> model, const std::string& path);
+  // dynamic_reconfigure's request: applied, or refused and `config` set back to the
+  // settings in force (what the server then publishes and answers).
+  void onReconfigure(PolicyConfig& config, uint32_t level);
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
 
   ros::NodeHandle nh_, pnh_;
@@ -110,11 +123,12 @@ class PolicyNode {
   WallPacedDiagnostics diagnostics_;
   NodeLoop loop_;  // as given to run()
 
-  bool deterministic_ = true;
-  double belief_timeout_ = 0.1;
+  // deterministic, ablation, z_noise_std, belief_timeout: under model_mutex_ once the
+  // node runs (reconfigured on the run thread, read by install() on the reloader's).
+  PolicySettings settings_;
+  ReconfigureRecord reconfigured_;
+  uint64_t seed_ = 0;  // of the sampling noise and of the noise ablation
   int stale_error_ticks_ = 20;
-  std::string ablation_mode_ = "checkpoint";
-  cemrl::LatentAblationConfig ablation_param_;  // ~ablation other than checkpoint
   std::mt19937_64 rng_;
   std::unique_ptr<urdf::Model> urdf_;  // null: no (valid) robot_description
 
@@ -144,6 +158,11 @@ class PolicyNode {
   uint64_t period_stale_run_ = 0;  // the longest run without a fresh belief this period
   uint64_t diag_actions_ = 0, diag_fallbacks_ = 0;  // at the last report
   LatencyStats latency_;
+
+  // Serves ~set_parameters on queue_ (the run thread); its mutex also guards
+  // updateConfig.
+  boost::recursive_mutex reconfigure_mutex_;
+  std::unique_ptr<dynamic_reconfigure::Server<PolicyConfig>> reconfigure_;
 
   // Last: destroyed first, so that its thread stops before what it installs into.
   std::unique_ptr<ModelReloader> reloader_;

@@ -4,7 +4,9 @@
 #include <optional>
 #include <string>
 
+#include <boost/thread/recursive_mutex.hpp>
 #include <diagnostic_updater/diagnostic_updater.h>
+#include <dynamic_reconfigure/server.h>
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <std_srvs/SetBool.h>
@@ -15,11 +17,13 @@
 #include "cemrl_ros/wall_paced_diagnostics.h"
 #include "cemrl_ros/Action.h"
 #include "cemrl_ros/ResetEpisode.h"
+#include "cemrl_ros/SimConfig.h"
 #include "cemrl_ros/SetTask.h"
 #include "cemrl_ros/Transition.h"
 
 #include "cemrl_ros/node_counters.h"
 #include "cemrl_ros/node_loop.h"
+#include "cemrl_ros/reconfigure_record.h"
 
 namespace cemrl_ros {
 
@@ -32,7 +36,8 @@ std::string framePrefixParam(const ros::NodeHandle& pnh);
 // Runs one cemrl::Environment under ROS: publishes a Transition per control step plus
 // joint states, tf and /clock, and applies the Actions that answer them, either in
 // lockstep (wait for the answer to each transition) or in real time (fixed rate,
-// latest valid action).
+// latest valid action). Live settings (dynamic_reconfigure, cfg/Sim.cfg, started from
+// ~rate, ~action_timeout and env.trigger): rate, action timeout and the trigger.
 class SimNode {
  public:
   SimNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh);
@@ -62,6 +67,11 @@ class SimNode {
   // Test hook (~fault_injection): NaN into the physics state before the next step.
   bool onInjectDivergence(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
+  // dynamic_reconfigure's request, served by the stepping loop: applied, or refused and
+  // `config` set back to the settings in force.
+  void onReconfigure(SimConfig& config, uint32_t level);
+  void fillConfig(SimConfig& config) const;  // the settings in force
+  Settings currentSettings() const;  // rate, action_timeout, trigger
 
   ros::NodeHandle nh_, pnh_;
   ros::CallbackQueue queue_;  // actions and services, served inside the stepping loop
@@ -82,10 +92,13 @@ class SimNode {
   std::string frame_prefix_;              // "" or "robot_1/"
   ros::Time time_origin_;
 
-  ros::Publisher transition_pub_, joint_state_pub_, clock_pub_;
+  ros::Publisher transition_pub_, joint_state_pub_, clock_pub_, odom_pub_;
   ros::Subscriber action_sub_;
   ros::ServiceServer reset_srv_, set_task_srv_, pause_srv_, inject_srv_;
   tf2_ros::TransformBroadcaster tf_broadcaster_;
+  ReconfigureRecord reconfigured_;
+  boost::recursive_mutex reconfigure_mutex_;
+  std::unique_ptr<dynamic_reconfigure::Server<SimConfig>> reconfigure_;
   WallPacedDiagnostics diagnostics_;
   NodeLoop loop_;  // as given to run()
 

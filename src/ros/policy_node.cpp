@@ -21,35 +21,22 @@ double wallNow() { return ros::WallTime::now().toSec(); }
 // ros::this_node would name the manager.
 PolicyNode::PolicyNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh)
     : nh_(nh), pnh_(pnh), diagnostics_(nh_, pnh_, pnh_.getNamespace()) {
-  deterministic_ = pnh_.param("deterministic", true);
-  belief_timeout_ = pnh_.param("belief_timeout", 0.1);
+  settings_.deterministic = pnh_.param("deterministic", settings_.deterministic);
+  settings_.belief_timeout = pnh_.param("belief_timeout", settings_.belief_timeout);
+  settings_.ablation = pnh_.param("ablation", settings_.ablation);
+  settings_.z_noise_std = pnh_.param("z_noise_std", settings_.z_noise_std);
+  settings_.validate();
   stale_error_ticks_ = pnh_.param("stale_belief_error_ticks", 20);
-  const int seed = pnh_.param("seed", 0);
-  if (!(belief_timeout_ > 0)) throw std::invalid_argument("~belief_timeout must be > 0");
+  seed_ = static_cast<uint64_t>(pnh_.param("seed", 0));
   if (stale_error_ticks_ < 1) {
     throw std::invalid_argument("~stale_belief_error_ticks must be >= 1 (actions in a row)");
   }
-  rng_.seed(static_cast<uint64_t>(seed));
+  rng_.seed(seed_);
   pairing_ = std::make_unique<Pairing>(
-      belief_timeout_, [this](const Transition::ConstPtr& t, const Eigen::VectorXf& z,
-                              BeliefSource source, double received) {
+      settings_.belief_timeout, [this](const Transition::ConstPtr& t, const Eigen::VectorXf& z,
+                                       BeliefSource source, double received) {
         onAnswer(*t, z, source, received);
       });
-  ablation_mode_ = pnh_.param<std::string>("ablation", "checkpoint");
-  ablation_param_.seed = static_cast<uint64_t>(seed);
-  if (ablation_mode_ == "noise") {
-    ablation_param_.z_noise_std = pnh_.param("z_noise_std", 5.0);
-  } else if (ablation_mode_ == "constant") {
-    ablation_param_.constant_z = true;
-  } else if (ablation_mode_ != "none" && ablation_mode_ != "checkpoint") {
-    throw std::invalid_argument("~ablation must be checkpoint, none, noise or constant, got '" +
-                                ablation_mode_ + "'");
-  }
-  try {
-    ablation_param_.validate();
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(std::string("~z_noise_std: ") + e.what());
-  }
 
   std::string urdf_xml;
   if (!nh_.getParam("robot_description", urdf_xml)) {
@@ -80,8 +67,53 @@ PolicyNode::PolicyNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh)
                                   ros::TransportHints().tcpNoDelay());
   belief_sub_ =
       qnh.subscribe("belief", 100, &PolicyNode::onBelief, this, ros::TransportHints().tcpNoDelay());
+  // Started from the settings in force (the private parameters), not from the .cfg's
+  // defaults: updateConfig before setCallback, whose first call then changes nothing.
+  ros::NodeHandle qpnh(pnh_);
+  qpnh.setCallbackQueue(&queue_);
+  reconfigure_ =
+      std::make_unique<dynamic_reconfigure::Server<PolicyConfig>>(reconfigure_mutex_, qpnh);
+  PolicyConfig current = PolicyConfig::__getDefault__();
+  current.deterministic = settings_.deterministic;
+  current.ablation = settings_.ablation;
+  current.z_noise_std = settings_.z_noise_std;
+  current.belief_timeout = settings_.belief_timeout;
+  reconfigure_->updateConfig(current);
+  reconfigure_->setCallback(
+      [this](PolicyConfig& config, uint32_t level) { onReconfigure(config, level); });
   ROS_INFO_NAMED(kLog, "policy: %s actions, belief timeout %.3f s",
-                 deterministic_ ? "deterministic" : "sampled", belief_timeout_);
+                 settings_.deterministic ? "deterministic" : "sampled", settings_.belief_timeout);
+}
+
+void PolicyNode::onReconfigure(PolicyConfig& config, uint32_t /*level*/) {
+  PolicySettings requested;
+  requested.deterministic = config.deterministic;
+  requested.ablation = config.ablation;
+  requested.z_noise_std = config.z_noise_std;
+  requested.belief_timeout = config.belief_timeout;
+  std::lock_guard<std::mutex> lock(model_mutex_);
+  try {
+    requested.validate();
+    // Checked before anything changes, so that a refusal keeps every setting.
+    cemrl::LatentAblationConfig ablation;
+    if (model_) ablation = requested.ablationFor(model_->config().ablation, seed_);
+    const bool ablation_changed = requested.ablation != settings_.ablation ||
+                                  requested.z_noise_std != settings_.z_noise_std;
+    const Settings before = settings_.describe();
+    settings_ = requested;
+    pairing_->setBeliefTimeout(settings_.belief_timeout);
+    // A new ablation starts its noise stream again from ~seed; an unchanged one goes on.
+    if (model_ && ablation_changed) ablation_ = cemrl::LatentAblation(ablation);
+    const std::string change = reconfigured_.accepted(before, settings_.describe());
+    if (!change.empty()) ROS_INFO_NAMED(kLog, "policy: reconfigured: %s", change.c_str());
+  } catch (const std::invalid_argument& e) {
+    reconfigured_.refused(e.what());
+    ROS_ERROR_NAMED(kLog, "policy: reconfiguration refused, settings kept: %s", e.what());
+  }
+  config.deterministic = settings_.deterministic;
+  config.ablation = settings_.ablation;
+  config.z_noise_std = settings_.z_noise_std;
+  config.belief_timeout = settings_.belief_timeout;
 }
 
 void PolicyNode::run(const NodeLoop& loop) {
@@ -143,22 +175,13 @@ void PolicyNode::install(std::unique_ptr<cemrl::CemrlModel> model, const std::st
     }
   }
 
-  // A model trained on an ablated z acts on the same ablation unless told otherwise.
-  cemrl::LatentAblationConfig ablation = ablation_param_;
-  if (ablation_mode_ == "checkpoint") {
-    ablation = config.ablation;
-    ablation.seed = ablation_param_.seed;
-  }
-  if (ablation.oracle_z) {
-    throw std::invalid_argument(
-        "trained with ablation.oracle_z (the true task as z), a diagnostic the graph "
-        "cannot run: the policy node has no true task; set ~ablation to none to act on "
-        "the belief");
-  }
-
   std::unique_ptr<cemrl::CemrlModel> old;
   {
     std::lock_guard<std::mutex> lock(model_mutex_);
+    // A model trained on an ablated z acts on the same ablation unless told otherwise;
+    // under the lock, so that a reconfiguration cannot slip in between. Throws (and
+    // installs nothing) for a model trained with the oracle.
+    const cemrl::LatentAblationConfig ablation = settings_.ablationFor(config.ablation, seed_);
     old = std::move(model_);
     model_ = std::move(model);
     obs_dim_ = obs;
@@ -229,7 +252,7 @@ void PolicyNode::onAnswer(const Transition& t, const Eigen::VectorXf& z, BeliefS
     ROS_WARN_THROTTLE_NAMED(5.0, kLog,
                             "policy: no belief for episode %u step %u within %.3f s: acting on "
                             "the %s",
-                            t.episode, t.step, belief_timeout_,
+                            t.episode, t.step, settings_.belief_timeout,
                             last ? "last belief" : "prior (class 0)");
   }
   ROS_DEBUG_NAMED(kLog, "policy: episode %u step %u answered on %s", t.episode, t.step,
@@ -253,7 +276,7 @@ void PolicyNode::act(const Transition& t, const Eigen::VectorXf& z, double recei
   for (int i = 0; i < obs_dim_; ++i) obs_z_(i, 0) = static_cast<float>(t.next_state[i]);
   obs_z_.block(obs_dim_, 0, latent_dim_, 1) = z;
   ablation_.apply(obs_z_.block(obs_dim_, 0, latent_dim_, 1));
-  const Eigen::MatrixXf& a = model_->sac().act(obs_z_, deterministic_, rng_);
+  const Eigen::MatrixXf& a = model_->sac().act(obs_z_, settings_.deterministic, rng_);
 
   action_msg_.header = t.header;
   action_msg_.episode = t.episode;
@@ -313,8 +336,9 @@ void PolicyNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   } else {
     stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "acting");
   }
-  stat.add("actions", deterministic_ ? "deterministic" : "sampled");
+  stat.add("actions", settings_.deterministic ? "deterministic" : "sampled");
   if (model_) stat.add("z ablation", ablation_.config().describe());
+  reconfigured_.addDiagnostics(stat, settings_.describe());
   stat.add("actions published", actions_);
   stat.add("actions on the last belief (stale or missing)", on_last_belief_);
   stat.add("actions on the prior (no belief)", on_prior_);

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include <geometry_msgs/TransformStamped.h>
+#include <nav_msgs/Odometry.h>
 #include <ros/master.h>
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/JointState.h>
@@ -164,6 +165,18 @@ SimNode::SimNode(const ros::NodeHandle& nh, const ros::NodeHandle& pnh)
     ROS_WARN_NAMED(kLog, "sim: fault injection enabled (~inject_divergence); for tests only");
   }
 
+  // Ground truth of the torso for tools that take odometry (REP 105: the pose in the tf
+  // parent frame, the twist in the base frame).
+  odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odom", 10);
+  // Started from the settings in force (~rate, ~action_timeout, env.trigger), not from
+  // the .cfg's defaults: updateConfig before setCallback, whose first call then changes
+  // nothing. Served on queue_, by the stepping loop, between two steps.
+  reconfigure_ = std::make_unique<dynamic_reconfigure::Server<SimConfig>>(reconfigure_mutex_, qpnh);
+  SimConfig current = SimConfig::__getDefault__();
+  fillConfig(current);
+  reconfigure_->updateConfig(current);
+  reconfigure_->setCallback([this](SimConfig& config, uint32_t level) { onReconfigure(config, level); });
+
   diagnostics_.setHardwareID("cemrl_sim/" + env_->config().robot);
   diagnostics_.add("simulation", this, &SimNode::diagnose);
   action_ = Eigen::VectorXd::Zero(env_->actionDim());
@@ -276,6 +289,24 @@ void SimNode::publish(const cemrl::Transition& t) {
   tf.transform.rotation.y = base.orientation[2];
   tf.transform.rotation.z = base.orientation[3];
   tf_broadcaster_.sendTransform(tf);
+
+  if (odom_pub_.getNumSubscribers() == 0) return;  // built only for someone
+  const cemrl::BodyVelocity velocity = env_->baseVelocity();
+  nav_msgs::Odometry odom;
+  odom.header = tf.header;
+  odom.child_frame_id = base_frame_;
+  odom.pose.pose.position.x = base.position[0];
+  odom.pose.pose.position.y = base.position[1];
+  odom.pose.pose.position.z = base.position[2];
+  odom.pose.pose.orientation = tf.transform.rotation;
+  odom.twist.twist.linear.x = velocity.linear[0];
+  odom.twist.twist.linear.y = velocity.linear[1];
+  odom.twist.twist.linear.z = velocity.linear[2];
+  odom.twist.twist.angular.x = velocity.angular[0];
+  odom.twist.twist.angular.y = velocity.angular[1];
+  odom.twist.twist.angular.z = velocity.angular[2];
+  // Covariances stay zero: simulated ground truth, known exactly.
+  odom_pub_.publish(odom);
 }
 
 bool SimNode::applyPendingReset() {
@@ -313,9 +344,14 @@ void SimNode::runLockstep() {
 }
 
 void SimNode::runRealTime() {
-  ros::WallRate rate(rate_);
+  double loop_rate = rate_;
+  ros::WallRate rate(loop_rate);
   while (loop_.running()) {
     queue_.callAvailable();
+    if (rate_ != loop_rate) {  // reconfigured
+      loop_rate = rate_;
+      rate = ros::WallRate(loop_rate);
+    }
     diagnostics_.update();
     if (applyPendingReset() || paused_) {
       rate.sleep();
@@ -476,6 +512,54 @@ void SimNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   stat.add("last rejection", invalid_.last());
   stat.add("clipped action entries", clipped_);
   stat.add("task", env_->currentTask().describe());
+  reconfigured_.addDiagnostics(stat, currentSettings());
+}
+
+void SimNode::fillConfig(SimConfig& c) const {
+  const cemrl::TriggerConfig& trigger = env_->config().trigger;
+  c.rate = rate_;
+  c.action_timeout = action_timeout_;
+  c.trigger_mode = cemrl::toString(trigger.mode);
+  c.min_interval_steps = trigger.min_interval_steps;
+  c.max_interval_steps = trigger.max_interval_steps;
+  c.landmark_spacing = trigger.landmark_spacing;
+  c.landmark_jitter = trigger.landmark_jitter;
+}
+
+Settings SimNode::currentSettings() const {
+  return {{"rate", formatValue(rate_, "Hz")},
+          {"action_timeout", formatValue(action_timeout_, "s")},
+          {"trigger", env_->config().trigger.describe()}};
+}
+
+void SimNode::onReconfigure(SimConfig& config, uint32_t /*level*/) {
+  try {
+    cemrl::TriggerConfig trigger = env_->config().trigger;  // first_landmark stays
+    try {
+      trigger.mode = cemrl::triggerModeFromString(config.trigger_mode);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("trigger_mode: ") + e.what());
+    }
+    trigger.min_interval_steps = config.min_interval_steps;
+    trigger.max_interval_steps = config.max_interval_steps;
+    trigger.landmark_spacing = config.landmark_spacing;
+    trigger.landmark_jitter = config.landmark_jitter;
+    if (!(config.rate > 0) || !(config.action_timeout > 0)) {
+      throw std::invalid_argument("rate and action_timeout must be > 0");
+    }
+    const Settings before = currentSettings();
+    // Only a changed trigger is set: setting it draws the next change anew, which a
+    // change of the rate alone must not do.
+    if (!(trigger == env_->config().trigger)) env_->setTrigger(trigger);
+    rate_ = config.rate;
+    action_timeout_ = config.action_timeout;
+    const std::string change = reconfigured_.accepted(before, currentSettings());
+    if (!change.empty()) ROS_INFO_NAMED(kLog, "sim: reconfigured: %s", change.c_str());
+  } catch (const std::invalid_argument& e) {
+    reconfigured_.refused(e.what());
+    ROS_ERROR_NAMED(kLog, "sim: reconfiguration refused, settings kept: %s", e.what());
+  }
+  fillConfig(config);
 }
 
 }  // namespace cemrl_ros

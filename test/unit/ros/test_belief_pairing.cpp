@@ -206,4 +206,19 @@ TEST_F(BeliefPairingTest, APriorOfAnotherSizeDropsBeliefsItCannotUse) {
   EXPECT_EQ(answers_[0].z, -2.0f);
 }
 
+// A live reconfiguration of ~belief_timeout: waiting transitions are due by the new one.
+TEST_F(BeliefPairingTest, ANewTimeoutAppliesToTransitionsAlreadyWaiting) {
+  EXPECT_TRUE(transition(1, 10.0));
+  pairing_.setBeliefTimeout(0.5);
+  EXPECT_EQ(pairing_.beliefTimeout(), 0.5);
+  ASSERT_TRUE(pairing_.nextDue());
+  EXPECT_DOUBLE_EQ(*pairing_.nextDue(), 10.5);
+  pairing_.expire(10.0 + kTimeout);
+  EXPECT_TRUE(answers_.empty()) << "answered by the old timeout";
+  pairing_.setBeliefTimeout(0.0625);
+  pairing_.expire(10.0625);
+  ASSERT_EQ(answers_.size(), 1u) << "the shorter timeout answers it at once";
+  EXPECT_EQ(answers_[0].source, BeliefSource::Prior);
+}
+
 }  // namespace
