@@ -64,8 +64,8 @@
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
 
-  <!-- urdfdom: only the unit tests parse the URDF twins with it directly (urdf, above,
-       brings it in for the build's unconditional find_package(urdfdom)). -->
+  <!-- urdfdom: only the unit tests parse the URDF twins with it directly (CMakeLists.txt
+       finds it inside if(CATKIN_ENABLE_TESTING)). -->
   <test_depend>urdfdom</test_depend>
   <test_depend>gtest</test_depend>
   <!-- test/ros/*.test, hztest included; graph_faults kills nodes with `rosnode kill`. -->
