@@ -2,7 +2,8 @@
 # Static checks of the package:
 #   clang-tidy (checks in .clang-tidy) over every source in src/ and the headers of
 #   include/ they pull in, on a compile_commands.json of its own (a plain cmake
-#   configure of the package in $CEMRL_LINT_DIR, plus the generated message headers);
+#   configure of the package in $CEMRL_LINT_DIR, plus the generated message and
+#   dynamic_reconfigure headers);
 #   catkin_lint (Debian package catkin-lint) on package.xml and CMakeLists.txt.
 #
 #   scripts/lint.sh              both; exits non-zero on any finding
@@ -29,12 +30,13 @@ tidy() {
   run_bin=$(command -v run-clang-tidy-14 || command -v run-clang-tidy) ||
     { log "no run-clang-tidy: install clang-tidy-14"; exit 1; }
   mkdir -p "$work"
-  log "configuring $repo in $work/build (compile_commands.json, message headers)"
+  log "configuring $repo in $work/build (compile_commands.json, generated headers)"
   # The flags of the real build, minus -march=native (clang-tidy parses, never runs code).
   (cmake -S "$repo" -B "$work/build" -DCMAKE_EXPORT_COMPILE_COMMANDS=ON \
       -DCMAKE_BUILD_TYPE=Release -DCEMRL_NATIVE=OFF -DCATKIN_ENABLE_TESTING=OFF \
       -DCATKIN_DEVEL_PREFIX="$work/build/devel" >"$work/configure.log" 2>&1 &&
-    make -C "$work/build" cemrl_ros_generate_messages_cpp >>"$work/configure.log" 2>&1) || {
+    make -C "$work/build" cemrl_ros_generate_messages_cpp cemrl_ros_gencfg \
+      >>"$work/configure.log" 2>&1) || {
     tail -n 40 "$work/configure.log"; log "configure failed: $work/configure.log"; exit 1
   }
   log "clang-tidy ($("$tidy_bin" --version | sed -n 's/.*version \([0-9.]*\).*/\1/p' | head -1))," \

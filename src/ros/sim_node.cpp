@@ -53,6 +53,8 @@ std::vector<std::string> otherClockPublishers() {
   std::vector<std::string> others;
   if (!ros::master::execute("getSystemState", args, result, payload, true)) return others;
   XmlRpc::XmlRpcValue& publishers = payload[0];
+  // Indexed: XmlRpcValue's begin()/end() walk a struct's members, not an array.
+  // NOLINTNEXTLINE(modernize-loop-convert)
   for (int i = 0; i < publishers.size(); ++i) {
     if (static_cast<std::string>(publishers[i][0]) != "/clock") continue;
     for (int j = 0; j < publishers[i][1].size(); ++j) {
