@@ -7,8 +7,9 @@
 //    change and refusal is in its diagnostics;
 //  - sim_node (realtime, driven by gait_node in the namespace robot): settings from its
 //    parameters and env.trigger, a new time trigger interval and rate take effect, a bad
-//    interval is refused; its odom has REP 105 frames, the transitions' stamps and the
-//    torso's forward velocity;
+//    interval and an unknown trigger mode are refused; its odom has REP 105 frames, the
+//    transitions' stamps and the torso's forward velocity (steps 20 to 60 of a fresh
+//    episode);
 //  - gait_node: amplitude 0 stops the gait.
 #include <algorithm>
 #include <chrono>
@@ -32,6 +33,7 @@
 #include "cemrl_ros/Action.h"
 #include "cemrl_ros/GaitConfig.h"
 #include "cemrl_ros/PolicyConfig.h"
+#include "cemrl_ros/ResetEpisode.h"
 #include "cemrl_ros/SimConfig.h"
 #include "cemrl_ros/TaskBelief.h"
 #include "cemrl_ros/Transition.h"
@@ -321,34 +323,50 @@ TEST_F(LiveReconfigure, SimTakesANewTriggerAndRateAndRefusesABadInterval) {
            listener_->diagnostic("robot/sim", "simulation", "trigger") ==
                "time, every 5-5 steps";
   })) << "the refusal or the trigger is not in the sim's diagnostics";
+
+  // dynamic_reconfigure does not check a string against its enum: the sim does.
+  cemrl_ros::SimConfig unknown = c;
+  unknown.trigger_mode = "sometimes";
+  unknown.rate = 30.0;
+  ASSERT_TRUE(client.setConfiguration(unknown));
+  EXPECT_EQ(unknown.trigger_mode, "time");
+  EXPECT_EQ(unknown.rate, 40.0) << "refused whole";
+  EXPECT_TRUE(listener_->waitUntil([] {
+    return listener_->diagnostic("robot/sim", "simulation", "last refused reconfiguration")
+               .find("trigger_mode: unknown trigger mode 'sometimes'") != std::string::npos;
+  })) << "the refusal of an unknown trigger mode is not in the sim's diagnostics";
 }
 
 TEST_F(LiveReconfigure, OdomIsTheTorsosGroundTruthInRep105Frames) {
-  size_t from = 0;
+  // A fresh episode: the open-loop gait may have flipped the cheetah by now, and an
+  // upright one runs forward from its first second on.
+  cemrl_ros::ResetEpisode reset;
+  ASSERT_TRUE(ros::service::call("robot/sim/reset_episode", reset) && reset.response.success)
+      << reset.response.message;
+  const uint32_t episode = reset.response.episode;
+  // Steps 20 to 60 of it (1 to 3 s of simulated time), and the transitions of their stamps.
+  std::vector<nav_msgs::Odometry::ConstPtr> odoms;
+  std::map<ros::Time, Transition::ConstPtr> by_stamp;
   ASSERT_TRUE(listener_->waitUntil([&] {
-    from = listener_->odoms.size();
-    return from > 0;
-  })) << "no odom";
-  ASSERT_TRUE(listener_->waitUntil([&] { return listener_->odoms.size() >= from + 40; }));
-  const auto lock = listener_->lock();
-  std::map<ros::Time, const Transition*> by_stamp;
-  const size_t transitions = listener_->transitions.size();
-  for (size_t i = 0; i < transitions; ++i) {
-    by_stamp[listener_->transitions[i]->header.stamp] = listener_->transitions[i].get();
-  }
-  double odom_vx = 0.0, transition_vx = 0.0;
+    by_stamp.clear();
+    for (const auto& t : listener_->transitions) {
+      if (t->episode == episode) by_stamp[t->header.stamp] = t;
+    }
+    odoms.clear();
+    for (const auto& o : listener_->odoms) {
+      const auto t = by_stamp.find(o->header.stamp);
+      if (t != by_stamp.end() && t->second->step >= 20 && t->second->step < 60) odoms.push_back(o);
+    }
+    return odoms.size() >= 40;
+  })) << "no odom with the stamps of steps 20 to 60 of episode " << episode << ": "
+      << odoms.size();
+  double odom_vx = 0.0, transition_vx = 0.0, speed = 0.0;
   int n = 0;
-  // The last few odoms' transitions may still be on their way (another connection).
-  for (size_t i = from; i < from + 35; ++i) {
-    const nav_msgs::Odometry& o = *listener_->odoms[i];
+  for (const auto& odom : odoms) {
+    const nav_msgs::Odometry& o = *odom;
     EXPECT_EQ(o.header.frame_id, "world");
     EXPECT_EQ(o.child_frame_id, "robot/base_link") << "the sim's frame_prefix";
     const auto t = by_stamp.find(o.header.stamp);
-    if (t == by_stamp.end()) {
-      ADD_FAILURE() << "odom stamp " << o.header.stamp << " is no transition's";
-      continue;
-    }
-    if (t->second->reset) continue;
     // The twist is in the base frame: into the world to compare with the forward speed.
     const auto& q = o.pose.pose.orientation;
     const tf2::Matrix3x3 rotation(tf2::Quaternion(q.x, q.y, q.z, q.w));
@@ -356,14 +374,23 @@ TEST_F(LiveReconfigure, OdomIsTheTorsosGroundTruthInRep105Frames) {
         rotation * tf2::Vector3(o.twist.twist.linear.x, o.twist.twist.linear.y, o.twist.twist.linear.z);
     odom_vx += world.x();
     transition_vx += t->second->forward_velocity;
+    speed += std::abs(t->second->forward_velocity);
     ++n;
   }
-  ASSERT_GT(n, 20);
+  ASSERT_EQ(n, 40);
   odom_vx /= n;
   transition_vx /= n;
-  EXPECT_GT(odom_vx, 0.5) << "the gait runs the cheetah forward at about 1.6 m/s";
+  // The open-loop gait's direction depends on its phase at the episode's start (its
+  // time base is the stamps), so not the sign: the torso moves, and odom says how fast
+  // as the transitions' displacement (forward_velocity) and odom's own poses do.
+  EXPECT_GT(speed / n, 0.2) << "the gait moves the cheetah: m/s, mean over " << n << " steps";
   EXPECT_NEAR(odom_vx, transition_vx, 0.3)
       << "odom's forward velocity against the transitions' (mean over " << n << " steps)";
+  const nav_msgs::Odometry& first = *odoms.front();
+  const nav_msgs::Odometry& last = *odoms.back();
+  const double moved = (last.pose.pose.position.x - first.pose.pose.position.x) /
+                       (last.header.stamp - first.header.stamp).toSec();
+  EXPECT_NEAR(odom_vx, moved, 0.3) << "odom's velocity against its own poses' displacement";
 }
 
 TEST_F(LiveReconfigure, GaitStopsAtAmplitudeZero) {
