@@ -34,7 +34,7 @@ std::string normalizeFramePrefix(const std::string& prefix);
 std::string framePrefixParam(const ros::NodeHandle& pnh);
 
 // Runs one cemrl::Environment under ROS: publishes a Transition per control step plus
-// joint states, tf and /clock, and applies the Actions that answer them, either in
+// joint states, tf, odom and /clock, and applies the Actions that answer them, either in
 // lockstep (wait for the answer to each transition) or in real time (fixed rate,
 // latest valid action). Live settings (dynamic_reconfigure, cfg/Sim.cfg, started from
 // ~rate, ~action_timeout and env.trigger): rate, action timeout and the trigger.
