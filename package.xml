@@ -36,6 +36,12 @@
   <depend>urdf</depend>
   <depend>rosbag</depend>
   <depend>nodelet</depend>
+  <!-- cfg/*.cfg: the live settings of policy_node, sim_node and gait_node (the C++
+       server, the generator at build time, the Python client for dynparam and the
+       dynamic_reconfigure rostest). -->
+  <depend>dynamic_reconfigure</depend>
+  <!-- sim_node's ground-truth odom (nav_msgs/Odometry). -->
+  <depend>nav_msgs</depend>
   <!-- Included directly: xmlrpcpp by the installed headers (include/cemrl_ros/*_param*.h),
        pluginlib by the nodelets' class_list_macros; the nodelet manager loads the
        nodelets through pluginlib at run time. -->
@@ -58,8 +64,8 @@
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
 
-  <!-- urdfdom: only the unit tests parse the URDF twins with it directly (urdf, above,
-       brings it in for the build's unconditional find_package(urdfdom)). -->
+  <!-- urdfdom: only the unit tests parse the URDF twins with it directly (CMakeLists.txt
+       finds it inside if(CATKIN_ENABLE_TESTING)). -->
   <test_depend>urdfdom</test_depend>
   <test_depend>gtest</test_depend>
   <!-- test/ros/*.test, hztest included; graph_faults kills nodes with `rosnode kill`. -->
