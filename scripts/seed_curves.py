@@ -12,7 +12,8 @@ it; then the median curve's last value and the seeds' range there. Learning-curv
 ("passes the released X at N steps") should come from the median curve: one seed's first
 crossing of a few-episode evaluation is a lucky epoch as often as not. The per-epoch
 evaluation is cemrl_train's (eval.episodes test episodes, the same seeds every epoch).
---until STEPS reads each run only up to that many env steps (to set runs of different
+Last, each seed's mean over its last --last (10) common epochs and their median: one
+epoch's 5-episode evaluation moves by tens of percent. --until STEPS reads each run only up to that many env steps (to set runs of different
 lengths side by side at the same budget). --epoch-seconds S also gives each crossing of
 the median curve as a wall clock, at S seconds an epoch (an epoch's time measured apart,
 e.g. by bench/epoch_profile.sh on an idle machine: the runs' own wall_time_s depends on
@@ -58,6 +59,8 @@ def main():
                     help="read each run up to this many env steps")
     ap.add_argument("--epoch-seconds", type=float, default=None,
                     help="seconds an epoch, to give the median curve's crossings as time")
+    ap.add_argument("--last", type=int, default=10,
+                    help="epochs of each seed's closing mean (less noisy than one epoch)")
     ap.add_argument("csv", nargs="+")
     args = ap.parse_args()
     # Imported here: plot_training pulls in matplotlib, which --help does not need.
@@ -100,6 +103,11 @@ def main():
         best = max(median, key=lambda t: t[1])
         print(f"  median curve at {steps_k(s)}: {m:.1f} (seeds {lo:.1f} to {hi:.1f}); its best "
               f"{best[1]:.1f} at {steps_k(best[0])}")
+        tail = common[-args.last:]
+        means = [statistics.mean(value(r[t], column) for t in tail) for r in runs]
+        print(f"  mean of the last {len(tail)} epochs ({steps_k(tail[0])}-{steps_k(tail[-1])}): "
+              f"median {statistics.median(means):.1f}; per seed "
+              + ", ".join(f"{v:.1f}" for v in means))
     return 0
 
 
